@@ -1,0 +1,2 @@
+//! The `flextrip` command-line tool.
+fn main() {}

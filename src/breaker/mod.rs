@@ -1,0 +1,1 @@
+//! breaker layer (see DESIGN section 3).

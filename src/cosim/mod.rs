@@ -1,0 +1,1 @@
+//! cosim layer (see DESIGN section 3).

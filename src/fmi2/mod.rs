@@ -1,0 +1,1 @@
+//! fmi2 layer (see DESIGN section 3).
