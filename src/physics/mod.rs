@@ -1,1 +1,8 @@
-//! physics layer (see DESIGN section 3).
+//! Electro-thermal-magnetic physics of the pole, as plain functions and small value types (paper
+//! Section 4, Eqs. (10)-(15); DESIGN 5.3-5.6). Nothing here knows about FMI, time stepping or the
+//! mechanism: the breaker model composes these pieces.
+
+pub mod bimetal;
+pub mod contact;
+pub mod magnetic;
+pub mod thermal;
