@@ -1,1 +1,11 @@
-//! breaker layer (see DESIGN section 3).
+//! The MCCB model: parameters, the electro-thermal pole, the settings calibration, the model state and
+//! its advance, and the FMI variable table.
+
+pub mod calibration;
+pub mod model;
+pub mod params;
+pub mod pole;
+pub mod variables;
+
+pub use model::{AdvanceError, Breaker, BuildError, Event, State, TripCause};
+pub use params::Params;

@@ -1,0 +1,101 @@
+//! The quasi-static release of the breaker model against the IEC 60947-2 conventional currents and the
+//! time-current bands of the issue, directly on the Rust model (the fmpy tests repeat this through the
+//! packaged FMU).
+
+use flextrip::breaker::{Breaker, Params, TripCause};
+
+/// Runs a constant current `i` (A) for at most `t_max` s in `dt` steps; returns the trip time if any.
+fn run_dc(b: &mut Breaker, t0: f64, i: f64, t_max: f64, dt: f64) -> Option<f64> {
+    let mut t = t0;
+    while t < t0 + t_max {
+        b.state.current = i;
+        b.advance(t, t + dt).unwrap();
+        t += dt;
+        if b.state.tripped {
+            return Some(b.state.trip_time - t0);
+        }
+    }
+    None
+}
+
+#[test]
+fn conventional_non_tripping_and_tripping_currents() {
+    let p = Params::default();
+    let ir = p.ir();
+    let mut b = Breaker::new(p).unwrap();
+    assert_eq!(run_dc(&mut b, 0.0, 1.05 * ir, 7200.0, 1.0), None, "1.05 Ir must not trip in 2 h");
+    let t = run_dc(&mut b, 7200.0, 1.30 * ir, 7200.0, 1.0).expect("1.30 Ir must trip within 2 h");
+    println!("1.30 Ir from hot: {t:.1} s");
+    assert_eq!(b.state.trip_cause, TripCause::Thermal);
+}
+
+#[test]
+fn trip_times_lie_in_manufacturer_like_bands() {
+    for (x, lo, hi) in [(2.0, 60.0, 200.0), (3.0, 25.0, 110.0), (6.0, 5.0, 20.0)] {
+        let p = Params::default();
+        let ir = p.ir();
+        let mut b = Breaker::new(p).unwrap();
+        let t = run_dc(&mut b, 0.0, x * ir, 600.0, 0.1).expect("must trip");
+        println!("{x} Ir: {t:.2} s");
+        assert!(t > lo && t < hi, "{x} Ir trips after {t} s, outside [{lo}, {hi}]");
+    }
+}
+
+#[test]
+fn trip_time_does_not_depend_on_the_step_size() {
+    let times: Vec<f64> = [0.05, 1.0, 7.0]
+        .iter()
+        .map(|&dt| {
+            let p = Params::default();
+            let ir = p.ir();
+            let mut b = Breaker::new(p).unwrap();
+            run_dc(&mut b, 0.0, 3.0 * ir, 600.0, dt).unwrap()
+        })
+        .collect();
+    // The sub-steps treat R(T) trapezoidally with up to 5 K per sub-step: measured 1.4e-5 relative at
+    // 1 s steps and 1.6e-4 at 7 s steps against 0.05 s steps.
+    for t in &times[1..] {
+        assert!((t - times[0]).abs() < 3e-4 * times[0], "{times:?}");
+    }
+}
+
+#[test]
+fn instantaneous_release_at_1_2_ii_but_not_at_0_8_ii() {
+    for (x, trips) in [(0.8, false), (1.2, true)] {
+        let p = Params::default();
+        let ii = p.ii();
+        let mut b = Breaker::new(p).unwrap();
+        let (mut t, dt) = (0.0, 1e-4);
+        while t < 0.2 - 1e-12 && !b.state.tripped {
+            // 50 Hz sine of rms x Ii, linear between samples through the input derivative
+            let w = 2.0 * std::f64::consts::PI * 50.0;
+            let amp = x * ii * std::f64::consts::SQRT_2;
+            b.state.current = amp * (w * t).sin();
+            b.state.current_derivative = (amp * (w * (t + dt)).sin() - b.state.current) / dt;
+            b.advance(t, t + dt).unwrap();
+            t += dt;
+        }
+        assert_eq!(b.state.tripped, trips, "{x} Ii");
+        if trips {
+            assert_eq!(b.state.trip_cause, TripCause::Magnetic);
+            println!("1.2 Ii: released at {:.4} ms", b.state.trip_time * 1e3);
+            assert!(b.state.trip_time < 0.01);
+        }
+    }
+}
+
+#[test]
+fn hotter_ambient_trips_sooner() {
+    let trip = |t_amb: f64| {
+        let p = Params {
+            ambient_temperature: t_amb,
+            ..Params::default()
+        };
+        let ir = p.ir();
+        let mut b = Breaker::new(p).unwrap();
+        run_dc(&mut b, 0.0, 1.3 * ir, 7200.0, 1.0).unwrap()
+    };
+    let (t40, t50) = (trip(313.15), trip(323.15));
+    println!("1.30 Ir cold: {t40:.1} s at 40 degC, {t50:.1} s at 50 degC");
+    assert!(t50 < t40);
+}
