@@ -1,1 +1,449 @@
-//! cosim layer (see DESIGN section 3).
+//! Co-simulation driver: owns time, the parameters and the model; checks and performs communication
+//! steps (landing exactly on t + h with the model's internal sub-steps); handles the input and its
+//! first-order derivative, directional derivatives, snapshots and their portable serialization.
+//! Nothing here knows about FMI types; the FMI layer maps [`CosimError`] to statuses and log lines.
+
+pub mod serialize;
+
+use crate::breaker::variables::{Access, Range, VARIABLES, VR_CURRENT, Value, ValueType, by_vr};
+use crate::breaker::{AdvanceError, Breaker, BuildError, Event, Params};
+
+/// The phase of the instance, which decides what may be set.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    /// Instantiated, before initialization mode.
+    Instantiated,
+    /// Initialization mode.
+    Initialization,
+    /// After initialization (stepping).
+    Stepping,
+}
+
+/// What went wrong, with enough context for a log line.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CosimError {
+    /// No variable has this value reference (of this type).
+    UnknownVr {
+        /// The value reference.
+        vr: u32,
+        /// The type the caller asked for.
+        ty: ValueType,
+    },
+    /// The variable exists but cannot be set now.
+    NotSettable {
+        /// Its name.
+        name: &'static str,
+        /// Why.
+        reason: &'static str,
+    },
+    /// The value is not acceptable.
+    BadValue {
+        /// Variable name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What is accepted.
+        expected: String,
+    },
+    /// The model could not be built (invalid parameter combination).
+    Build(BuildError),
+    /// A doStep argument is wrong.
+    BadStep(String),
+    /// The model left its validity during a step; the state is valid at `time`.
+    Advance(AdvanceError),
+    /// A serialized state could not be read.
+    BadState(String),
+    /// Something not supported by this FMU.
+    Unsupported(String),
+}
+
+impl std::fmt::Display for CosimError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::UnknownVr { vr, ty } => write!(f, "unknown value reference {vr} for type {ty:?}"),
+            Self::NotSettable { name, reason } => write!(f, "variable '{name}' cannot be set: {reason}"),
+            Self::BadValue { name, value, expected } => {
+                write!(f, "variable '{name}': value {value} rejected, expected {expected}")
+            }
+            Self::Build(e) => write!(f, "invalid parameters: {e}"),
+            Self::BadStep(m) | Self::BadState(m) | Self::Unsupported(m) => f.write_str(m),
+            Self::Advance(e) => e.fmt(f),
+        }
+    }
+}
+
+/// The driver of one FMU instance.
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    /// Parameters as set by the user (applied to the model at the end of initialization).
+    params: Params,
+    /// The model; rebuilt from `params` whenever they change before stepping.
+    breaker: Breaker,
+    /// `params` changed since `breaker` was built.
+    dirty: bool,
+    /// Current time, s.
+    time: f64,
+    /// Stop time from setupExperiment, s, if defined.
+    stop_time: Option<f64>,
+    /// The model can no longer be stepped (it left its validity).
+    terminated: bool,
+    /// Time up to which the last doStep succeeded, s.
+    last_successful_time: f64,
+}
+
+impl Default for Simulation {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// Relative tolerance on comparing communication points with the internal time.
+const TIME_TOLERANCE: f64 = 1e-9;
+
+impl Simulation {
+    /// A new instance with default parameters at t = 0.
+    ///
+    /// # Panics
+    /// Never: the default parameters always build (a unit test checks it).
+    #[must_use]
+    pub fn new() -> Self {
+        let params = Params::default();
+        let breaker = Breaker::new(params.clone()).expect("default parameters build");
+        Self {
+            params,
+            breaker,
+            dirty: false,
+            time: 0.0,
+            stop_time: None,
+            terminated: false,
+            last_successful_time: 0.0,
+        }
+    }
+
+    /// Current time, s.
+    #[must_use]
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Whether the model can no longer be stepped.
+    #[must_use]
+    pub fn terminated(&self) -> bool {
+        self.terminated
+    }
+
+    /// Time up to which the last step succeeded, s.
+    #[must_use]
+    pub fn last_successful_time(&self) -> f64 {
+        self.last_successful_time
+    }
+
+    /// Takes the model's events since the last call.
+    pub fn drain_events(&mut self) -> Vec<Event> {
+        self.breaker.drain_events().collect()
+    }
+
+    /// The model (read-only).
+    #[must_use]
+    pub fn breaker(&self) -> &Breaker {
+        &self.breaker
+    }
+
+    /// Start and stop time from setupExperiment.
+    ///
+    /// # Errors
+    /// [`CosimError::BadStep`] for non-finite times or a stop time before the start time.
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), CosimError> {
+        if !start.is_finite() || stop.is_some_and(|s| !s.is_finite() || s < start) {
+            return Err(CosimError::BadStep(format!(
+                "setupExperiment: invalid start time {start} / stop time {stop:?}"
+            )));
+        }
+        self.time = start;
+        self.last_successful_time = start;
+        self.stop_time = stop;
+        Ok(())
+    }
+
+    /// Builds the model from the parameters if they changed (calculated parameters become readable).
+    ///
+    /// # Errors
+    /// [`CosimError::Build`] when the parameters do not give a valid model.
+    pub fn rebuild_if_dirty(&mut self) -> Result<(), CosimError> {
+        if self.dirty {
+            let mut b = Breaker::new(self.params.clone()).map_err(CosimError::Build)?;
+            b.state.current = self.breaker.state.current;
+            self.breaker = b;
+            self.dirty = false;
+        }
+        Ok(())
+    }
+
+    /// Ends initialization: the model starts cold (all nodes at ambient) from the final parameters.
+    ///
+    /// # Errors
+    /// [`CosimError::Build`] when the parameters do not give a valid model.
+    pub fn exit_initialization(&mut self) -> Result<(), CosimError> {
+        self.dirty = true;
+        self.rebuild_if_dirty()
+    }
+
+    /// Reads a variable.
+    ///
+    /// # Errors
+    /// [`CosimError::UnknownVr`] when no variable of type `ty` has reference `vr`; [`CosimError::Build`]
+    /// when a calculated parameter is asked for and the parameters are invalid.
+    pub fn get(&mut self, vr: u32, ty: ValueType) -> Result<Value, CosimError> {
+        let var = by_vr(vr).filter(|v| v.ty == ty).ok_or(CosimError::UnknownVr { vr, ty })?;
+        Ok(match var.access {
+            Access::Input => Value::Real(self.breaker.state.current),
+            Access::Param { get, .. } => Value::Real(get(&self.params)),
+            Access::Computed(get) => {
+                self.rebuild_if_dirty()?;
+                get(&self.breaker)
+            }
+        })
+    }
+
+    /// Writes a Real variable.
+    ///
+    /// # Errors
+    /// [`CosimError`] for an unknown reference, a variable not settable in `phase`, or a bad value.
+    pub fn set_real(&mut self, vr: u32, x: f64, phase: Phase) -> Result<(), CosimError> {
+        let var = by_vr(vr)
+            .filter(|v| v.ty == ValueType::Real)
+            .ok_or(CosimError::UnknownVr { vr, ty: ValueType::Real })?;
+        let bad = |expected: &str| CosimError::BadValue {
+            name: var.name,
+            value: x,
+            expected: expected.to_string(),
+        };
+        match var.access {
+            Access::Input => {
+                if !x.is_finite() {
+                    return Err(bad("a finite current in A"));
+                }
+                self.breaker.state.current = x;
+                Ok(())
+            }
+            Access::Computed(_) => Err(CosimError::NotSettable {
+                name: var.name,
+                reason: "it is an output or calculated parameter",
+            }),
+            Access::Param { set, range, .. } => {
+                if phase == Phase::Stepping && !var.tunable() {
+                    return Err(CosimError::NotSettable {
+                        name: var.name,
+                        reason: "it is a fixed parameter and initialization has ended",
+                    });
+                }
+                match range {
+                    Range::Finite if !x.is_finite() => return Err(bad("a finite number")),
+                    Range::Positive if !(x.is_finite() && x > 0.0) => return Err(bad("a finite number > 0")),
+                    Range::Closed(lo, hi) if !(lo..=hi).contains(&x) => {
+                        return Err(bad(&format!("a value in [{lo}, {hi}]")));
+                    }
+                    _ => {}
+                }
+                set(&mut self.params, x);
+                if phase == Phase::Stepping {
+                    // tunable while stepping: only the ambient temperature is; apply it in place
+                    self.breaker.set_ambient_temperature(self.params.ambient_temperature);
+                } else {
+                    self.dirty = true;
+                }
+                Ok(())
+            }
+        }
+    }
+
+    /// Sets the first time derivative of the input current for the next step.
+    ///
+    /// # Errors
+    /// [`CosimError`] for a reference other than `current`, an order other than 1, a non-finite value.
+    pub fn set_input_derivative(&mut self, vr: u32, order: i32, x: f64) -> Result<(), CosimError> {
+        if vr != VR_CURRENT {
+            return Err(CosimError::Unsupported(format!(
+                "value reference {vr} is not a Real input; only 'current' (1) takes derivatives"
+            )));
+        }
+        if order != 1 {
+            return Err(CosimError::Unsupported(format!(
+                "input derivative of order {order}: only order 1 is used (linear interpolation inside the step)"
+            )));
+        }
+        if !x.is_finite() {
+            return Err(CosimError::BadValue {
+                name: "current",
+                value: x,
+                expected: "a finite derivative in A/s".into(),
+            });
+        }
+        self.breaker.state.current_derivative = x;
+        Ok(())
+    }
+
+    /// Performs one communication step from `t` over `h`.
+    ///
+    /// # Errors
+    /// [`CosimError::BadStep`] for a wrong communication point, a non-positive or non-finite step or a
+    /// step past the stop time (nothing changes); [`CosimError::Advance`] when the model left its
+    /// validity (the instance is then terminated, valid at `last_successful_time`).
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), CosimError> {
+        if self.terminated {
+            return Err(CosimError::BadStep(format!(
+                "the model terminated at t = {} s and cannot be stepped further; reset it",
+                self.last_successful_time
+            )));
+        }
+        if !(h.is_finite() && h > 0.0) {
+            return Err(CosimError::BadStep(format!(
+                "communicationStepSize = {h}: must be finite and > 0"
+            )));
+        }
+        if !t.is_finite() || (t - self.time).abs() > TIME_TOLERANCE * self.time.abs().max(1.0) {
+            return Err(CosimError::BadStep(format!(
+                "currentCommunicationPoint = {t} s does not match the FMU's time {} s",
+                self.time
+            )));
+        }
+        let t1 = self.time + h;
+        if let Some(stop) = self.stop_time
+            && t1 > stop + TIME_TOLERANCE * stop.abs().max(1.0)
+        {
+            return Err(CosimError::BadStep(format!(
+                "step from {t} s over {h} s ends at {t1} s, past the stop time {stop} s"
+            )));
+        }
+        match self.breaker.advance(self.time, t1) {
+            Ok(()) => {
+                self.time = t1;
+                self.last_successful_time = t1;
+                Ok(())
+            }
+            Err(e) => {
+                let AdvanceError::Melting { time, .. } = e;
+                self.time = time;
+                self.last_successful_time = time;
+                self.terminated = true;
+                Err(CosimError::Advance(e))
+            }
+        }
+    }
+
+    /// d unknown / d current: the partial derivative of an output with respect to the input current at
+    /// the present state (exact for `voltage` and `resistance`, central differences for the others).
+    ///
+    /// # Errors
+    /// [`CosimError`] when `unknown` is not a Real output or `known` is not the input `current`.
+    pub fn directional_derivative(&mut self, unknown: u32, known: u32) -> Result<f64, CosimError> {
+        if known != VR_CURRENT {
+            return Err(CosimError::Unsupported(format!(
+                "directional derivative with respect to value reference {known}: only the input 'current' (1) is a known"
+            )));
+        }
+        let var = by_vr(unknown)
+            .filter(|v| v.ty == ValueType::Real && matches!(v.causality, crate::breaker::variables::Causality::Output))
+            .ok_or_else(|| {
+                CosimError::Unsupported(format!(
+                    "directional derivative of value reference {unknown}: not a Real output"
+                ))
+            })?;
+        self.rebuild_if_dirty()?;
+        Ok(match var.name {
+            "voltage" => self.breaker.resistance(),
+            "resistance" => 0.0,
+            _ if !var.depends_on_current => 0.0,
+            _ => {
+                let Access::Computed(get) = var.access else {
+                    return Ok(0.0);
+                };
+                let i = self.breaker.state.current;
+                let d = 1e-6 * i.abs().max(1.0);
+                let mut probe = self.breaker.clone();
+                let eval = |b: &mut Breaker, x: f64| {
+                    b.state.current = x;
+                    match get(b) {
+                        Value::Real(y) => y,
+                        _ => 0.0,
+                    }
+                };
+                (eval(&mut probe, i + d) - eval(&mut probe, i - d)) / (2.0 * d)
+            }
+        })
+    }
+
+    /// Back to the state right after instantiation (default parameters, t = 0).
+    pub fn reset(&mut self) {
+        *self = Self::new();
+    }
+
+    /// All parameter values in table order (for serialization).
+    fn parameter_values(&self) -> Vec<f64> {
+        VARIABLES
+            .iter()
+            .filter_map(|v| match v.access {
+                Access::Param { get, .. } => Some(get(&self.params)),
+                _ => None,
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_parameters_build() {
+        let s = Simulation::new();
+        assert!(s.breaker().calibration().tripbar_gap > 0.0);
+    }
+
+    #[test]
+    fn bad_step_arguments_change_nothing() {
+        let mut s = Simulation::new();
+        s.setup_experiment(0.0, Some(1.0)).unwrap();
+        s.exit_initialization().unwrap();
+        assert!(s.do_step(0.0, 0.0).is_err());
+        assert!(s.do_step(0.0, -1.0).is_err());
+        assert!(s.do_step(0.5, 0.1).is_err());
+        assert!(s.do_step(0.0, 2.0).is_err());
+        assert_eq!(s.time(), 0.0);
+        s.do_step(0.0, 0.5).unwrap();
+        s.do_step(0.5, 0.5).unwrap();
+        assert_eq!(s.time(), 1.0);
+    }
+
+    #[test]
+    fn fixed_parameters_are_locked_after_initialization_but_ambient_is_tunable() {
+        let mut s = Simulation::new();
+        s.set_real(1002, 0.8, Phase::Instantiated).unwrap();
+        assert!(s.set_real(1002, 0.5, Phase::Instantiated).is_err(), "out of range");
+        s.exit_initialization().unwrap();
+        assert!(matches!(
+            s.set_real(1002, 0.9, Phase::Stepping),
+            Err(CosimError::NotSettable { .. })
+        ));
+        s.set_real(1004, 320.0, Phase::Stepping).unwrap();
+        assert_eq!(s.breaker().params().ambient_temperature, 320.0);
+        assert!(s.set_real(201, 1.0, Phase::Stepping).is_err(), "outputs are not settable");
+        assert!(s.set_real(1, f64::NAN, Phase::Stepping).is_err());
+    }
+
+    #[test]
+    fn voltage_derivative_is_the_resistance_and_matches_finite_differences() {
+        let mut s = Simulation::new();
+        s.exit_initialization().unwrap();
+        s.set_real(1, 500.0, Phase::Stepping).unwrap();
+        let dv = s.directional_derivative(201, 1).unwrap();
+        let r = match s.get(202, ValueType::Real).unwrap() {
+            Value::Real(r) => r,
+            _ => unreachable!(),
+        };
+        assert_eq!(dv, r);
+        let dholm = s.directional_derivative(101, 1).unwrap();
+        let k = s.breaker().holm_force() / 500.0_f64.powi(2);
+        assert!((dholm - 2.0 * k * 500.0).abs() < 1e-6 * dholm);
+    }
+}

@@ -1,1 +1,2 @@
-//! fmi2 layer (see DESIGN section 3).
+//! FMI layer
+pub mod description;
