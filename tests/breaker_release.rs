@@ -23,7 +23,11 @@ fn conventional_non_tripping_and_tripping_currents() {
     let p = Params::default();
     let ir = p.ir();
     let mut b = Breaker::new(p).unwrap();
-    assert_eq!(run_dc(&mut b, 0.0, 1.05 * ir, 7200.0, 1.0), None, "1.05 Ir must not trip in 2 h");
+    assert_eq!(
+        run_dc(&mut b, 0.0, 1.05 * ir, 7200.0, 1.0),
+        None,
+        "1.05 Ir must not trip in 2 h"
+    );
     let t = run_dc(&mut b, 7200.0, 1.30 * ir, 7200.0, 1.0).expect("1.30 Ir must trip within 2 h");
     println!("1.30 Ir from hot: {t:.1} s");
     assert_eq!(b.state.trip_cause, TripCause::Thermal);
@@ -37,7 +41,10 @@ fn trip_times_lie_in_manufacturer_like_bands() {
         let mut b = Breaker::new(p).unwrap();
         let t = run_dc(&mut b, 0.0, x * ir, 600.0, 0.1).expect("must trip");
         println!("{x} Ir: {t:.2} s");
-        assert!(t > lo && t < hi, "{x} Ir trips after {t} s, outside [{lo}, {hi}]");
+        assert!(
+            t > lo && t < hi,
+            "{x} Ir trips after {t} s, outside [{lo}, {hi}]"
+        );
     }
 }
 

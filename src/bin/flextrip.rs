@@ -1,2 +1,97 @@
 //! The `flextrip` command-line tool.
-fn main() {}
+//!
+//! ```text
+//! flextrip package [--lib PATH] [--out PATH]   build fmu/FlexTrip.fmu from the release library
+//! flextrip describe [--xml]                    print the variable table (or modelDescription.xml)
+//! ```
+
+use flextrip::breaker::variables::{VARIABLES, Value};
+use flextrip::fmi2::description::model_description_xml;
+use flextrip::fmi2::package::{PackageInput, write_fmu};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+const USAGE: &str = "usage:
+  flextrip package [--lib target/release/libflextrip.so] [--out fmu/FlexTrip.fmu]
+  flextrip describe [--xml]";
+
+fn option(args: &[String], name: &str, default: &str) -> Result<PathBuf, String> {
+    match args.iter().position(|a| a == name) {
+        None => Ok(PathBuf::from(default)),
+        Some(k) => args
+            .get(k + 1)
+            .map(PathBuf::from)
+            .ok_or_else(|| format!("{name} needs a value")),
+    }
+}
+
+fn package(args: &[String]) -> Result<(), String> {
+    for a in args.iter().filter(|a| a.starts_with("--")) {
+        if a != "--lib" && a != "--out" {
+            return Err(format!("unknown option {a}"));
+        }
+    }
+    let input = PackageInput {
+        library: option(args, "--lib", "target/release/libflextrip.so")?,
+        resources: PathBuf::from("fmu/resources"),
+        documentation: PathBuf::from("fmu/documentation"),
+    };
+    let out = option(args, "--out", "fmu/FlexTrip.fmu")?;
+    write_fmu(&input, &out)?;
+    println!("wrote {}", out.display());
+    Ok(())
+}
+
+fn describe(args: &[String]) -> Result<(), String> {
+    match args {
+        [] => {
+            println!(
+                "{:<40} {:>5} {:<8} {:<20} {:<6} {:>12}  meaning",
+                "name", "vr", "type", "causality", "unit", "start"
+            );
+            for v in VARIABLES {
+                let start = match v.start() {
+                    Some(Value::Real(x)) => format!("{x:e}"),
+                    Some(other) => format!("{other:?}"),
+                    None => String::new(),
+                };
+                println!(
+                    "{:<40} {:>5} {:<8} {:<20} {:<6} {:>12}  {}",
+                    v.name,
+                    v.vr,
+                    format!("{:?}", v.ty),
+                    format!("{:?}/{:?}", v.causality, v.variability),
+                    v.unit.unwrap_or("-"),
+                    start,
+                    v.description
+                );
+            }
+            Ok(())
+        }
+        [x] if x == "--xml" => {
+            print!("{}", model_description_xml());
+            Ok(())
+        }
+        _ => Err(format!("describe: unexpected arguments {args:?}")),
+    }
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.first().map(String::as_str) {
+        Some("package") => package(&args[1..]),
+        Some("describe") => describe(&args[1..]),
+        Some("-h" | "--help") => {
+            println!("{USAGE}");
+            Ok(())
+        }
+        _ => Err(format!("unknown or missing command\n{USAGE}")),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("flextrip: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

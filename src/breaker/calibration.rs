@@ -56,11 +56,21 @@ impl std::fmt::Display for CalibrationError {
 ///
 /// # Errors
 /// [`CalibrationError::NoSteadyState`] when the iteration does not converge.
-pub fn steady_temperatures(pole: &Pole, i: f64, t_amb: f64) -> Result<[f64; NODES], CalibrationError> {
+pub fn steady_temperatures(
+    pole: &Pole,
+    i: f64,
+    t_amb: f64,
+) -> Result<[f64; NODES], CalibrationError> {
     let mut t = [t_amb; NODES];
     for _ in 0..500 {
-        let next = pole.network.steady_state(&pole.joule_heat(i * i, &t), t_amb);
-        let change = next.iter().zip(&t).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let next = pole
+            .network
+            .steady_state(&pole.joule_heat(i * i, &t), t_amb);
+        let change = next
+            .iter()
+            .zip(&t)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
         t = next;
         if !t.iter().all(|x| x.is_finite()) {
             break;

@@ -255,7 +255,12 @@ impl Breaker {
             let remaining = t1 - t;
             h = h.min(remaining);
             let next = loop {
-                let trial = self.thermal_trial(&self.state.temperatures, current_at(t), current_at(t + h), h);
+                let trial = self.thermal_trial(
+                    &self.state.temperatures,
+                    current_at(t),
+                    current_at(t + h),
+                    h,
+                );
                 let change = trial
                     .iter()
                     .zip(&self.state.temperatures)
@@ -278,7 +283,9 @@ impl Breaker {
             }
             let t_end = if h >= remaining { t1 } else { t + h };
             let earlier_release_possible = !self.state.tripped || self.state.trip_time > t;
-            if earlier_release_possible && self.bimetal_force_at(&next) >= self.params().latch_release_force {
+            if earlier_release_possible
+                && self.bimetal_force_at(&next) >= self.params().latch_release_force
+            {
                 self.locate_thermal_release(t, t_end, &current_at);
             }
             let (ia, ib) = (current_at(t), current_at(t_end));
@@ -318,15 +325,31 @@ impl Breaker {
         let (mut lo, mut hi) = (ta, tb);
         while hi - lo > EVENT_TOLERANCE {
             let mid = 0.5 * (lo + hi);
-            let temps = self.thermal_trial(&self.state.temperatures, current_at(ta), current_at(mid), mid - ta);
+            let temps = self.thermal_trial(
+                &self.state.temperatures,
+                current_at(ta),
+                current_at(mid),
+                mid - ta,
+            );
             if self.bimetal_force_at(&temps) >= release {
                 hi = mid;
             } else {
                 lo = mid;
             }
         }
-        let temps = self.thermal_trial(&self.state.temperatures, current_at(ta), current_at(hi), hi - ta);
-        self.release(hi, TripCause::Thermal, current_at(hi), self.bimetal_force_at(&temps), release);
+        let temps = self.thermal_trial(
+            &self.state.temperatures,
+            current_at(ta),
+            current_at(hi),
+            hi - ta,
+        );
+        self.release(
+            hi,
+            TripCause::Thermal,
+            current_at(hi),
+            self.bimetal_force_at(&temps),
+            release,
+        );
     }
 
     /// The magnetic release acts at the first instant in [`t0`, `t1`] at which |i| reaches the
@@ -350,7 +373,13 @@ impl Breaker {
             let i = i0 + di * (t - t0);
             let p = self.params();
             let f = p.magnet.force(i, p.armature_gap);
-            self.release(t, TripCause::Magnetic, i, f, self.calibration.armature_preload);
+            self.release(
+                t,
+                TripCause::Magnetic,
+                i,
+                f,
+                self.calibration.armature_preload,
+            );
         }
     }
 
@@ -361,7 +390,8 @@ impl Breaker {
         self.state.tripped = true;
         self.state.trip_time = time;
         self.state.trip_cause = cause;
-        self.events.retain(|e| !matches!(e, Event::LatchReleased { .. }));
+        self.events
+            .retain(|e| !matches!(e, Event::LatchReleased { .. }));
         self.events.push(Event::LatchReleased {
             time,
             cause,

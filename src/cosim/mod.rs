@@ -61,9 +61,18 @@ impl std::fmt::Display for CosimError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Self::UnknownVr { vr, ty } => write!(f, "unknown value reference {vr} for type {ty:?}"),
-            Self::NotSettable { name, reason } => write!(f, "variable '{name}' cannot be set: {reason}"),
-            Self::BadValue { name, value, expected } => {
-                write!(f, "variable '{name}': value {value} rejected, expected {expected}")
+            Self::NotSettable { name, reason } => {
+                write!(f, "variable '{name}' cannot be set: {reason}")
+            }
+            Self::BadValue {
+                name,
+                value,
+                expected,
+            } => {
+                write!(
+                    f,
+                    "variable '{name}': value {value} rejected, expected {expected}"
+                )
             }
             Self::Build(e) => write!(f, "invalid parameters: {e}"),
             Self::BadStep(m) | Self::BadState(m) | Self::Unsupported(m) => f.write_str(m),
@@ -81,6 +90,8 @@ pub struct Simulation {
     breaker: Breaker,
     /// `params` changed since `breaker` was built.
     dirty: bool,
+    /// The phase of the instance.
+    phase: Phase,
     /// Current time, s.
     time: f64,
     /// Stop time from setupExperiment, s, if defined.
@@ -113,11 +124,23 @@ impl Simulation {
             params,
             breaker,
             dirty: false,
+            phase: Phase::Instantiated,
             time: 0.0,
             stop_time: None,
             terminated: false,
             last_successful_time: 0.0,
         }
+    }
+
+    /// The phase of the instance.
+    #[must_use]
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+
+    /// Enters initialization mode.
+    pub fn enter_initialization(&mut self) {
+        self.phase = Phase::Initialization;
     }
 
     /// Current time, s.
@@ -185,7 +208,9 @@ impl Simulation {
     /// [`CosimError::Build`] when the parameters do not give a valid model.
     pub fn exit_initialization(&mut self) -> Result<(), CosimError> {
         self.dirty = true;
-        self.rebuild_if_dirty()
+        self.rebuild_if_dirty()?;
+        self.phase = Phase::Stepping;
+        Ok(())
     }
 
     /// Reads a variable.
@@ -194,7 +219,9 @@ impl Simulation {
     /// [`CosimError::UnknownVr`] when no variable of type `ty` has reference `vr`; [`CosimError::Build`]
     /// when a calculated parameter is asked for and the parameters are invalid.
     pub fn get(&mut self, vr: u32, ty: ValueType) -> Result<Value, CosimError> {
-        let var = by_vr(vr).filter(|v| v.ty == ty).ok_or(CosimError::UnknownVr { vr, ty })?;
+        let var = by_vr(vr)
+            .filter(|v| v.ty == ty)
+            .ok_or(CosimError::UnknownVr { vr, ty })?;
         Ok(match var.access {
             Access::Input => Value::Real(self.breaker.state.current),
             Access::Param { get, .. } => Value::Real(get(&self.params)),
@@ -208,11 +235,16 @@ impl Simulation {
     /// Writes a Real variable.
     ///
     /// # Errors
-    /// [`CosimError`] for an unknown reference, a variable not settable in `phase`, or a bad value.
-    pub fn set_real(&mut self, vr: u32, x: f64, phase: Phase) -> Result<(), CosimError> {
+    /// [`CosimError`] for an unknown reference, a variable not settable in the present phase, or a bad
+    /// value.
+    pub fn set_real(&mut self, vr: u32, x: f64) -> Result<(), CosimError> {
+        let phase = self.phase;
         let var = by_vr(vr)
             .filter(|v| v.ty == ValueType::Real)
-            .ok_or(CosimError::UnknownVr { vr, ty: ValueType::Real })?;
+            .ok_or(CosimError::UnknownVr {
+                vr,
+                ty: ValueType::Real,
+            })?;
         let bad = |expected: &str| CosimError::BadValue {
             name: var.name,
             value: x,
@@ -239,7 +271,9 @@ impl Simulation {
                 }
                 match range {
                     Range::Finite if !x.is_finite() => return Err(bad("a finite number")),
-                    Range::Positive if !(x.is_finite() && x > 0.0) => return Err(bad("a finite number > 0")),
+                    Range::Positive if !(x.is_finite() && x > 0.0) => {
+                        return Err(bad("a finite number > 0"));
+                    }
                     Range::Closed(lo, hi) if !(lo..=hi).contains(&x) => {
                         return Err(bad(&format!("a value in [{lo}, {hi}]")));
                     }
@@ -248,7 +282,8 @@ impl Simulation {
                 set(&mut self.params, x);
                 if phase == Phase::Stepping {
                     // tunable while stepping: only the ambient temperature is; apply it in place
-                    self.breaker.set_ambient_temperature(self.params.ambient_temperature);
+                    self.breaker
+                        .set_ambient_temperature(self.params.ambient_temperature);
                 } else {
                     self.dirty = true;
                 }
@@ -343,7 +378,10 @@ impl Simulation {
             )));
         }
         let var = by_vr(unknown)
-            .filter(|v| v.ty == ValueType::Real && matches!(v.causality, crate::breaker::variables::Causality::Output))
+            .filter(|v| {
+                v.ty == ValueType::Real
+                    && matches!(v.causality, crate::breaker::variables::Causality::Output)
+            })
             .ok_or_else(|| {
                 CosimError::Unsupported(format!(
                     "directional derivative of value reference {unknown}: not a Real output"
@@ -418,24 +456,24 @@ mod tests {
     #[test]
     fn fixed_parameters_are_locked_after_initialization_but_ambient_is_tunable() {
         let mut s = Simulation::new();
-        s.set_real(1002, 0.8, Phase::Instantiated).unwrap();
-        assert!(s.set_real(1002, 0.5, Phase::Instantiated).is_err(), "out of range");
+        s.set_real(1002, 0.8).unwrap();
+        assert!(s.set_real(1002, 0.5).is_err(), "out of range");
         s.exit_initialization().unwrap();
         assert!(matches!(
-            s.set_real(1002, 0.9, Phase::Stepping),
+            s.set_real(1002, 0.9),
             Err(CosimError::NotSettable { .. })
         ));
-        s.set_real(1004, 320.0, Phase::Stepping).unwrap();
+        s.set_real(1004, 320.0).unwrap();
         assert_eq!(s.breaker().params().ambient_temperature, 320.0);
-        assert!(s.set_real(201, 1.0, Phase::Stepping).is_err(), "outputs are not settable");
-        assert!(s.set_real(1, f64::NAN, Phase::Stepping).is_err());
+        assert!(s.set_real(201, 1.0).is_err(), "outputs are not settable");
+        assert!(s.set_real(1, f64::NAN).is_err());
     }
 
     #[test]
     fn voltage_derivative_is_the_resistance_and_matches_finite_differences() {
         let mut s = Simulation::new();
         s.exit_initialization().unwrap();
-        s.set_real(1, 500.0, Phase::Stepping).unwrap();
+        s.set_real(1, 500.0).unwrap();
         let dv = s.directional_derivative(201, 1).unwrap();
         let r = match s.get(202, ValueType::Real).unwrap() {
             Value::Real(r) => r,

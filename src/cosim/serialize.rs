@@ -43,13 +43,17 @@ struct Reader<'a> {
 
 impl Reader<'_> {
     fn take(&mut self, n: usize) -> Result<&[u8], CosimError> {
-        let end = self.at.checked_add(n).filter(|&e| e <= self.bytes.len()).ok_or_else(|| {
-            CosimError::BadState(format!(
-                "serialized state truncated: needs {n} more bytes at offset {}, has {}",
-                self.at,
-                self.bytes.len() - self.at
-            ))
-        })?;
+        let end = self
+            .at
+            .checked_add(n)
+            .filter(|&e| e <= self.bytes.len())
+            .ok_or_else(|| {
+                CosimError::BadState(format!(
+                    "serialized state truncated: needs {n} more bytes at offset {}, has {}",
+                    self.at,
+                    self.bytes.len() - self.at
+                ))
+            })?;
         let s = &self.bytes[self.at..end];
         self.at = end;
         Ok(s)
@@ -67,7 +71,9 @@ impl Reader<'_> {
         if x.is_finite() {
             Ok(x)
         } else {
-            Err(CosimError::BadState(format!("serialized state: {what} = {x} is not finite")))
+            Err(CosimError::BadState(format!(
+                "serialized state: {what} = {x} is not finite"
+            )))
         }
     }
     fn u8(&mut self) -> Result<u8, CosimError> {
@@ -77,7 +83,9 @@ impl Reader<'_> {
         match self.u8()? {
             0 => Ok(false),
             1 => Ok(true),
-            x => Err(CosimError::BadState(format!("serialized state: {what} = {x} is not a boolean"))),
+            x => Err(CosimError::BadState(format!(
+                "serialized state: {what} = {x} is not a boolean"
+            ))),
         }
     }
 }
@@ -98,6 +106,11 @@ impl Simulation {
         put_f64(&mut payload, self.stop_time.unwrap_or(f64::NAN));
         put_f64(&mut payload, self.last_successful_time);
         payload.push(u8::from(self.terminated));
+        payload.push(match self.phase {
+            Phase::Instantiated => 0,
+            Phase::Initialization => 1,
+            Phase::Stepping => 2,
+        });
         let s = &self.breaker.state;
         for &t in &s.temperatures {
             put_f64(&mut payload, t);
@@ -137,7 +150,9 @@ impl Simulation {
         }
         let mut r = Reader { bytes, at: 0 };
         if r.take(8)? != MAGIC {
-            return Err(bad("serialized state: not a FlexTrip state (magic bytes differ)".into()));
+            return Err(bad(
+                "serialized state: not a FlexTrip state (magic bytes differ)".into(),
+            ));
         }
         let mut v = [0u8; 4];
         v.copy_from_slice(r.take(4)?);
@@ -148,9 +163,12 @@ impl Simulation {
             )));
         }
         if r.take(32)? != interface_hash() {
-            return Err(bad("serialized state comes from a different model description".into()));
+            return Err(bad(
+                "serialized state comes from a different model description".into(),
+            ));
         }
-        let n = usize::try_from(r.u64()?).map_err(|_| bad("payload length does not fit in memory".into()))?;
+        let n = usize::try_from(r.u64()?)
+            .map_err(|_| bad("payload length does not fit in memory".into()))?;
         if HEADER.checked_add(n).and_then(|x| x.checked_add(8)) != Some(bytes.len()) {
             return Err(bad(format!(
                 "serialized state: payload length {n} does not match the {} bytes given",
@@ -161,14 +179,19 @@ impl Simulation {
         let mut c = [0u8; 8];
         c.copy_from_slice(&bytes[HEADER + n..]);
         if u64::from_le_bytes(c) != fnv1a(payload) {
-            return Err(bad("serialized state: checksum mismatch (corrupted bytes)".into()));
+            return Err(bad(
+                "serialized state: checksum mismatch (corrupted bytes)".into()
+            ));
         }
-        let mut r = Reader { bytes: payload, at: 0 };
+        let mut r = Reader {
+            bytes: payload,
+            at: 0,
+        };
         let mut sim = Simulation::new();
         for var in VARIABLES {
             if let Access::Param { .. } = var.access {
                 let x = r.f64()?;
-                sim.set_real(var.vr, x, Phase::Instantiated)
+                sim.set_real(var.vr, x)
                     .map_err(|e| bad(format!("serialized state: {e}")))?;
             }
         }
@@ -178,11 +201,19 @@ impl Simulation {
         sim.stop_time = if stop.is_nan() { None } else { Some(stop) };
         sim.last_successful_time = r.finite("last successful time")?;
         sim.terminated = r.flag("terminated")?;
+        sim.phase = match r.u8()? {
+            0 => Phase::Instantiated,
+            1 => Phase::Initialization,
+            2 => Phase::Stepping,
+            x => return Err(bad(format!("serialized state: phase {x} unknown"))),
+        };
         let mut temperatures = [0.0; NODES];
         for t in &mut temperatures {
             *t = r.finite("temperature")?;
             if *t <= 0.0 {
-                return Err(bad(format!("serialized state: temperature {t} K is not positive")));
+                return Err(bad(format!(
+                    "serialized state: temperature {t} K is not positive"
+                )));
             }
         }
         let s = &mut sim.breaker.state;
@@ -214,9 +245,9 @@ mod tests {
     fn stepped() -> Simulation {
         let mut s = Simulation::new();
         s.setup_experiment(0.0, Some(100.0)).unwrap();
-        s.set_real(1002, 0.9, Phase::Instantiated).unwrap();
+        s.set_real(1002, 0.9).unwrap();
         s.exit_initialization().unwrap();
-        s.set_real(1, 400.0, Phase::Stepping).unwrap();
+        s.set_real(1, 400.0).unwrap();
         s.do_step(0.0, 10.0).unwrap();
         s
     }
@@ -239,7 +270,10 @@ mod tests {
     fn every_truncation_and_every_flipped_byte_is_rejected() {
         let bytes = stepped().serialize();
         for n in 0..bytes.len() {
-            assert!(Simulation::deserialize(&bytes[..n]).is_err(), "truncated to {n}");
+            assert!(
+                Simulation::deserialize(&bytes[..n]).is_err(),
+                "truncated to {n}"
+            );
         }
         for k in 0..bytes.len() {
             let mut b = bytes.clone();

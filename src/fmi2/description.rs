@@ -2,13 +2,18 @@
 //! standard, section 2.2). The GUID is the SHA-256 fingerprint of the description written with a null
 //! GUID, so any change of the interface changes it.
 
-use crate::breaker::variables::{Access, Causality, VARIABLES, Value, ValueType, Variability, Variable};
+use crate::breaker::variables::{
+    Access, Causality, VARIABLES, Value, ValueType, Variability, Variable,
+};
 use serde::Serialize;
 use sha2::{Digest, Sha256};
 
 /// Log categories of the FMU: (name, description). `fmi2SetDebugLogging` accepts exactly these.
 pub const LOG_CATEGORIES: &[(&str, &str)] = &[
-    ("logEvents", "Latch release, trips and other discrete events"),
+    (
+        "logEvents",
+        "Latch release, trips and other discrete events",
+    ),
     ("logStatusWarning", "Messages with status fmi2Warning"),
     ("logStatusDiscard", "Messages with status fmi2Discard"),
     ("logStatusError", "Messages with status fmi2Error"),
@@ -377,7 +382,10 @@ fn describe(guid: String) -> ModelDescription {
                 kinds: Some(kinds),
             });
         }
-        if matches!(v.causality, Causality::Output | Causality::CalculatedParameter) {
+        if matches!(
+            v.causality,
+            Causality::Output | Causality::CalculatedParameter
+        ) {
             initial.push(UnknownRow {
                 index,
                 dependencies: None,
@@ -436,7 +444,11 @@ fn describe(guid: String) -> ModelDescription {
                     },
                     display: display
                         .iter()
-                        .map(|&(name, factor, offset)| DisplayUnit { name, factor, offset })
+                        .map(|&(name, factor, offset)| DisplayUnit {
+                            name,
+                            factor,
+                            offset,
+                        })
                         .collect(),
                 })
                 .collect(),
@@ -479,7 +491,14 @@ fn render(guid: String) -> String {
 pub fn guid() -> String {
     let digest = Sha256::digest(render("{00000000-0000-0000-0000-000000000000}".into()).as_bytes());
     let h: String = digest.iter().take(16).map(|b| format!("{b:02x}")).collect();
-    format!("{{{}-{}-{}-{}-{}}}", &h[0..8], &h[8..12], &h[12..16], &h[16..20], &h[20..32])
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &h[0..8],
+        &h[8..12],
+        &h[12..16],
+        &h[16..20],
+        &h[20..32]
+    )
 }
 
 /// The complete `modelDescription.xml`.

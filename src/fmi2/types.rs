@@ -1,6 +1,11 @@
 //! The C types of the FMI 2.0 standard (fmi2TypesPlatform.h, fmi2FunctionTypes.h) and the function
 //! pointer types against which every export is checked at compile time.
-#![allow(non_camel_case_types, non_snake_case, missing_docs)]
+#![allow(
+    non_camel_case_types,
+    non_snake_case,
+    non_upper_case_globals,
+    missing_docs
+)]
 
 use std::os::raw::{c_char, c_int, c_uint, c_void};
 
@@ -30,12 +35,10 @@ pub enum fmi2Status {
     fmi2Pending = 5,
 }
 
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum fmi2Type {
-    fmi2ModelExchange = 0,
-    fmi2CoSimulation = 1,
-}
+/// fmi2Type as the C int it is: an importer may pass any value, which must not become an invalid enum.
+pub type fmi2Type = c_int;
+pub const fmi2ModelExchange: fmi2Type = 0;
+pub const fmi2CoSimulation: fmi2Type = 1;
 
 /// fmi2StatusKind, the argument of the fmi2Get*Status functions.
 pub type fmi2StatusKind = c_int;
@@ -146,7 +149,8 @@ pub type fmi2SetStringTYPE = unsafe extern "C" fn(
 ) -> fmi2Status;
 pub type fmi2GetFMUstateTYPE = unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status;
 pub type fmi2SetFMUstateTYPE = unsafe extern "C" fn(fmi2Component, fmi2FMUstate) -> fmi2Status;
-pub type fmi2FreeFMUstateTYPE = unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status;
+pub type fmi2FreeFMUstateTYPE =
+    unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status;
 pub type fmi2SerializedFMUstateSizeTYPE =
     unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut usize) -> fmi2Status;
 pub type fmi2SerializeFMUstateTYPE =
@@ -167,12 +171,17 @@ pub type fmi2EnterEventModeTYPE = unsafe extern "C" fn(fmi2Component) -> fmi2Sta
 /// fmi2EventInfo is only ever passed through as an opaque pointer: this FMU does not do ME.
 pub type fmi2NewDiscreteStatesTYPE = unsafe extern "C" fn(fmi2Component, *mut c_void) -> fmi2Status;
 pub type fmi2EnterContinuousTimeModeTYPE = unsafe extern "C" fn(fmi2Component) -> fmi2Status;
-pub type fmi2CompletedIntegratorStepTYPE =
-    unsafe extern "C" fn(fmi2Component, fmi2Boolean, *mut fmi2Boolean, *mut fmi2Boolean) -> fmi2Status;
+pub type fmi2CompletedIntegratorStepTYPE = unsafe extern "C" fn(
+    fmi2Component,
+    fmi2Boolean,
+    *mut fmi2Boolean,
+    *mut fmi2Boolean,
+) -> fmi2Status;
 pub type fmi2SetTimeTYPE = unsafe extern "C" fn(fmi2Component, fmi2Real) -> fmi2Status;
 pub type fmi2SetContinuousStatesTYPE =
     unsafe extern "C" fn(fmi2Component, *const fmi2Real, usize) -> fmi2Status;
-pub type fmi2GetDerivativesTYPE = unsafe extern "C" fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status;
+pub type fmi2GetDerivativesTYPE =
+    unsafe extern "C" fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status;
 pub type fmi2GetEventIndicatorsTYPE =
     unsafe extern "C" fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status;
 pub type fmi2GetContinuousStatesTYPE =

@@ -4,10 +4,11 @@
 //!
 //! C dT/dt = -L T + g_amb T_amb + P, with C the heat capacities, L the conductance Laplacian plus the
 //! conductances to ambient on its diagonal, and P the Joule heat of the current. For a step in which P
-//! is constant the solution is exact: T(h) = T_ss + exp(-C^-1 L h) (T(0) - T_ss), T_ss = L^-1 (g_amb T_amb
-//! + P). The matrix exponential comes from one symmetric eigen-decomposition of C^-1/2 L C^-1/2, computed
-//! once when the network is built, so that a step costs a few 4x4 products whatever its length: a 2 h
-//! overload is not forced into small steps, and a stiff node does not limit the step.
+//! is constant the solution is exact: T(h) = T_ss + exp(-C^-1 L h) (T(0) - T_ss) with the steady state
+//! T_ss = L^-1 (g_amb T_amb + P). The matrix exponential comes from one symmetric eigen-decomposition
+//! of C^-1/2 L C^-1/2, computed once when the network is built, so that a step costs a few 4x4
+//! products whatever its length: a 2 h overload is not forced into small steps, and a stiff node does
+//! not limit the step.
 
 use nalgebra::{Matrix4, SymmetricEigen, Vector4};
 

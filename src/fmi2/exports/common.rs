@@ -1,0 +1,204 @@
+//! Inquiry, instantiation, logging, initialization, termination and reset.
+
+use crate::cosim::Simulation;
+use crate::fmi2::boundary::{FmiError, guard, slice, string, with_instance};
+use crate::fmi2::description::{LOG_CATEGORIES, guid};
+use crate::fmi2::instance::{Instance, log_without_instance};
+use crate::fmi2::states::{State, mask};
+use crate::fmi2::types::*;
+use crate::fmi2::uri::resource_dir;
+use std::ffi::CString;
+use std::os::raw::c_char;
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+    c"default".as_ptr()
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2GetVersion() -> *const c_char {
+    c"2.0".as_ptr()
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2SetDebugLogging(
+    c: fmi2Component,
+    logging_on: fmi2Boolean,
+    n: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    with_instance(c, "fmi2SetDebugLogging", mask::SET_DEBUG_LOGGING, |inst| {
+        let on = logging_on != fmi2False;
+        let names = slice(categories, n, "categories")?;
+        // check all names before changing anything
+        let mut picked = Vec::with_capacity(n);
+        for &p in names {
+            let name = string(p).ok_or_else(|| FmiError::error("a category name is NULL"))?;
+            let k = LOG_CATEGORIES
+                .iter()
+                .position(|(c, _)| *c == name)
+                .ok_or_else(|| {
+                    let known: Vec<_> = LOG_CATEGORIES.iter().map(|c| c.0).collect();
+                    FmiError::error(format!(
+                        "unknown log category '{name}' (known: {})",
+                        known.join(", ")
+                    ))
+                })?;
+            picked.push(k);
+        }
+        inst.logging_on = on || inst.logging_on;
+        if picked.is_empty() {
+            inst.logging_on = on;
+            inst.categories = [on; LOG_CATEGORIES.len()];
+        } else {
+            for k in picked {
+                inst.categories[k] = on;
+            }
+        }
+        Ok(fmi2Status::fmi2OK)
+    })
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2Instantiate(
+    instance_name: fmi2String,
+    fmu_type: fmi2Type,
+    fmu_guid: fmi2String,
+    resource_location: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    _visible: fmi2Boolean,
+    logging_on: fmi2Boolean,
+) -> fmi2Component {
+    guard(std::ptr::null_mut(), || {
+        if functions.is_null() {
+            return std::ptr::null_mut();
+        }
+        // SAFETY: non-NULL pointer to the importer's callback struct, copied at once.
+        let callbacks = unsafe { *functions };
+        let name = string(instance_name);
+        let cname = CString::new(name.clone().unwrap_or_default()).unwrap_or_default();
+        let fail = |msg: String| {
+            log_without_instance(
+                &callbacks,
+                &cname,
+                fmi2Status::fmi2Error,
+                &format!("fmi2Instantiate: {msg}"),
+            );
+            std::ptr::null_mut()
+        };
+        if name.is_none() {
+            return fail("instanceName is NULL".into());
+        }
+        if fmu_type != fmi2CoSimulation {
+            return fail(format!(
+                "fmuType {fmu_type} requested; FlexTrip implements Co-Simulation (1) only"
+            ));
+        }
+        let expected = guid();
+        match string(fmu_guid) {
+            Some(g) if g == expected => {}
+            Some(g) => return fail(format!("GUID '{g}' does not match this FMU's '{expected}'")),
+            None => return fail("fmuGUID is NULL".into()),
+        }
+        let resources = match string(resource_location) {
+            None => None,
+            Some(uri) if uri.is_empty() => None,
+            Some(uri) => match resource_dir(&uri) {
+                Ok(p) => Some(p),
+                Err(m) => return fail(m),
+            },
+        };
+        let inst = Instance {
+            name: cname.clone(),
+            callbacks,
+            logging_on: logging_on != fmi2False,
+            categories: [true; LOG_CATEGORIES.len()],
+            state: State::Instantiated,
+            sim: Simulation::new(),
+            resources,
+            snapshots: Vec::new(),
+            last_step_status: fmi2Status::fmi2OK,
+        };
+        Box::into_raw(Box::new(inst)).cast()
+    })
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+    if c.is_null() {
+        return;
+    }
+    guard((), || {
+        // SAFETY: a non-NULL fmi2Component came from Box::into_raw in fmi2Instantiate and is freed only
+        // here, once (the importer must not use it afterwards).
+        let inst = unsafe { Box::from_raw(c.cast::<Instance>()) };
+        for &addr in &inst.snapshots {
+            // SAFETY: each address was produced by Box::into_raw of a Snapshot in fmu_state.rs and
+            // removed from the list when freed, so each is freed exactly once.
+            drop(unsafe { Box::from_raw(addr as *mut crate::fmi2::instance::Snapshot) });
+        }
+        drop(inst);
+    });
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2SetupExperiment(
+    c: fmi2Component,
+    _tolerance_defined: fmi2Boolean,
+    _tolerance: fmi2Real,
+    start_time: fmi2Real,
+    stop_time_defined: fmi2Boolean,
+    stop_time: fmi2Real,
+) -> fmi2Status {
+    with_instance(c, "fmi2SetupExperiment", mask::SETUP_EXPERIMENT, |inst| {
+        let stop = (stop_time_defined != fmi2False).then_some(stop_time);
+        inst.sim.setup_experiment(start_time, stop)?;
+        Ok(fmi2Status::fmi2OK)
+    })
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+    with_instance(
+        c,
+        "fmi2EnterInitializationMode",
+        mask::ENTER_INITIALIZATION_MODE,
+        |inst| {
+            inst.sim.enter_initialization();
+            inst.state = State::InitializationMode;
+            Ok(fmi2Status::fmi2OK)
+        },
+    )
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+    with_instance(
+        c,
+        "fmi2ExitInitializationMode",
+        mask::EXIT_INITIALIZATION_MODE,
+        |inst| {
+            inst.sim.exit_initialization()?;
+            inst.state = State::StepComplete;
+            Ok(fmi2Status::fmi2OK)
+        },
+    )
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+    with_instance(c, "fmi2Terminate", mask::TERMINATE, |inst| {
+        inst.state = State::Terminated;
+        Ok(fmi2Status::fmi2OK)
+    })
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+    with_instance(c, "fmi2Reset", mask::RESET, |inst| {
+        inst.sim.reset();
+        inst.state = State::Instantiated;
+        inst.last_step_status = fmi2Status::fmi2OK;
+        Ok(fmi2Status::fmi2OK)
+    })
+}
