@@ -1,0 +1,144 @@
+"""Bad input and illegal call sequences: an error status (fmpy raises), a log message, and the
+process lives on; fmi2Reset recovers."""
+import math
+
+import pytest
+from fmpy.fmi1 import FMICallException
+
+from conftest import initialized
+
+
+def expect_error(slave, call, *words):
+    n = len(slave.messages)
+    with pytest.raises(FMICallException):
+        call()
+    new = " ".join(m for _, _, m in slave.messages[n:])
+    for w in words:
+        assert w in new, f"{w!r} not in log {new!r}"
+    return new
+
+
+def test_do_step_before_initialization_is_an_illegal_call(make_slave):
+    s = make_slave()
+    expect_error(s, lambda: s.fmu.doStep(0.0, 1.0), "fmi2DoStep", "illegal call sequence", "instantiated")
+
+
+def test_exit_initialization_twice_is_illegal_and_reset_recovers(make_slave, vrs):
+    s = make_slave()
+    f = initialized(s, vrs)
+    expect_error(s, f.exitInitializationMode, "illegal call sequence")
+    f.reset()
+    f = initialized(s, vrs)
+    f.doStep(0.0, 1.0)
+
+
+def test_unknown_value_reference(make_slave, vrs):
+    s = make_slave()
+    f = initialized(s, vrs)
+    expect_error(s, lambda: f.getReal([424242]), "unknown value reference 424242")
+    expect_error(s, lambda: f.getReal([vrs["trip.tripped"]]), "unknown value reference")
+
+
+def test_nan_current_is_rejected_and_the_value_is_kept(make_slave, vrs):
+    s = make_slave()
+    f = initialized(s, vrs)
+    f.setReal([vrs["current"]], [100.0])
+    expect_error(s, lambda: f.setReal([vrs["current"]], [math.nan]), "current", "NaN")
+    assert f.getReal([vrs["current"]]) == [100.0]
+    f.reset()
+    f = initialized(s, vrs)
+    f.doStep(0.0, 1.0)
+
+
+def test_fixed_parameter_after_initialization_and_outputs_are_not_settable(make_slave, vrs):
+    s = make_slave()
+    f = initialized(s, vrs)
+    expect_error(s, lambda: f.setReal([vrs["setting.thermal"]], [0.8]), "setting.thermal", "fixed parameter")
+    f.reset()
+    f = initialized(s, vrs)
+    expect_error(s, lambda: f.setReal([vrs["voltage"]], [1.0]), "voltage", "cannot be set")
+
+
+def test_out_of_range_parameter(make_slave, vrs):
+    s = make_slave()
+    expect_error(s, lambda: s.fmu.setReal([vrs["setting.thermal"]], [1.5]), "setting.thermal", "[0.7, 1]")
+
+
+def test_step_past_stop_time_and_wrong_communication_point(make_slave, vrs):
+    s = make_slave()
+    f = initialized(s, vrs, stop=1.0)
+    expect_error(s, lambda: f.doStep(0.0, 2.0), "past the stop time")
+    f.reset()
+    f = initialized(s, vrs, stop=1.0)
+    expect_error(s, lambda: f.doStep(0.5, 0.1), "does not match")
+    f.reset()
+    f = initialized(s, vrs, stop=1.0)
+    expect_error(s, lambda: f.doStep(0.0, -0.1), "must be finite and > 0")
+
+
+def test_wrong_guid_is_refused_with_a_log_line(make_slave):
+    s = make_slave(guid="{00000000-0000-0000-0000-000000000000}", instantiate=False)
+    with pytest.raises(Exception):
+        s.instantiate()
+    assert "does not match" in s.text()
+
+
+def test_truncated_and_corrupted_state_bytes_are_rejected(make_slave, vrs):
+    s = make_slave()
+    f = initialized(s, vrs)
+    f.doStep(0.0, 1.0)
+    raw = f.serializeFMUstate(f.getFMUstate())
+    expect_error(s, lambda: f.deSerializeFMUstate(raw[:-9]), "serialized state")
+    f.reset()
+    f = initialized(s, vrs)
+    bad = bytearray(raw)
+    bad[60] ^= 0xFF
+    expect_error(s, lambda: f.deSerializeFMUstate(bytes(bad)), "checksum")
+    f.reset()
+    f = initialized(s, vrs)
+    expect_error(s, lambda: f.deSerializeFMUstate(b"garbage"), "serialized state")
+
+
+def test_unknown_log_category_and_percent_arrive_intact(make_slave):
+    s = make_slave()
+    msg = expect_error(s, lambda: s.fmu.setDebugLogging(True, ["100%sure %s %d"]), "unknown log category")
+    assert "100%sure %s %d" in msg
+    s.fmu.reset()
+    s.fmu.setDebugLogging(True, ["logEvents"])
+
+
+def test_model_exchange_functions_report_an_error(make_slave):
+    s = make_slave()
+    expect_error(s, lambda: s.fmu.fmi2EnterEventMode(s.fmu.component) if False else _call_me(s), "Co-Simulation only")
+
+
+def _call_me(s):
+    from fmpy.fmi2 import fmi2Status
+    import ctypes
+
+    fn = getattr(s.fmu.dll, "fmi2EnterEventMode")
+    fn.argtypes = [ctypes.c_void_p]
+    fn.restype = ctypes.c_int
+    status = fn(s.fmu.component)
+    if status > 1:
+        raise FMICallException("fmi2EnterEventMode", status)
+
+
+def test_melting_conductor_is_a_discard_with_terminated_status(make_slave, vrs):
+    s = make_slave()
+    f = initialized(s, vrs)
+    f.setReal([vrs["current"]], [30e3])
+    t = 0.0
+    with pytest.raises(FMICallException) as e:
+        for _ in range(100):
+            f.doStep(t, 0.5)
+            t += 0.5
+    assert "discard" in str(e.value)
+    assert f.getBooleanStatus(3)  # fmi2Terminated
+    last = f.getRealStatus(2)  # fmi2LastSuccessfulTime
+    assert t <= last < t + 0.5
+    assert "melting point" in s.text()
+    assert f.getReal([vrs["temperature.conductor"]])[0] < 1357.77
+    f.reset()
+    f = initialized(s, vrs)
+    f.doStep(0.0, 1.0)
