@@ -1,0 +1,82 @@
+"""IEC 60947-2 checks of the release through fmpy, at the 40 degC calibration temperature (DESIGN 7.3).
+Ir and Ii are rms values; the thermal tests use DC of the same value (it heats the same)."""
+import math
+
+from conftest import initialized
+
+IN = 160.0
+IR = IN  # setting.thermal = 1.0
+II = 10 * IN
+
+
+def run_dc(f, vrs, t0, current, duration, h=1.0):
+    """Constant current for `duration` s; returns (end time, trip time or None)."""
+    t = t0
+    while t < t0 + duration - 1e-9:
+        f.setReal([vrs["current"]], [current])
+        f.doStep(t, h)
+        t += h
+        if f.getBoolean([vrs["trip.tripped"]])[0]:
+            return t, f.getReal([vrs["trip.time"]])[0] - t0
+    return t, None
+
+
+def run_ac(f, vrs, rms, duration, h=1e-4):
+    """50 Hz sine of `rms` A from a voltage zero, sampled every h, linear inside the step via the input
+    derivative; returns the trip time or None."""
+    w = 2 * math.pi * 50
+    amp = math.sqrt(2) * rms
+    t = 0.0
+    for k in range(round(duration / h)):
+        t = k * h
+        i0, i1 = amp * math.sin(w * t), amp * math.sin(w * (t + h))
+        f.setReal([vrs["current"]], [i0])
+        f.setRealInputDerivatives([vrs["current"]], [1], [(i1 - i0) / h])
+        f.doStep(t, h)
+        if f.getBoolean([vrs["trip.tripped"]])[0]:
+            return f.getReal([vrs["trip.time"]])[0]
+    return None
+
+
+def test_conventional_non_tripping_then_tripping_current(make_slave, vrs):
+    f = initialized(make_slave(), vrs)
+    t, trip = run_dc(f, vrs, 0.0, 1.05 * IR, 7200.0)
+    tb = f.getReal([vrs["temperature.bimetal"]])[0]
+    print(f"1.05 Ir for 2 h from cold: no trip, bimetal at {tb - 273.15:.1f} degC")
+    assert trip is None
+    _, trip = run_dc(f, vrs, t, 1.30 * IR, 7200.0)
+    print(f"then 1.30 Ir (hot): trip after {trip:.1f} s")
+    assert trip is not None and trip < 7200.0
+    assert f.getInteger([vrs["trip.cause"]])[0] == 2
+
+
+def test_instantaneous_release_0_8_ii_does_not_trip_1_2_ii_does(make_slave, vrs):
+    f = initialized(make_slave("low"), vrs)
+    assert run_ac(f, vrs, 0.8 * II, 0.2) is None
+    g = initialized(make_slave("high"), vrs)
+    trip = run_ac(g, vrs, 1.2 * II, 0.2)
+    print(f"1.2 Ii: latch released at {trip * 1e3:.3f} ms")
+    assert trip is not None and trip < 0.2
+    assert g.getInteger([vrs["trip.cause"]])[0] == 1
+    # released on the first rise of the first half-wave, where |i| = sqrt(2) Ii; the input is the sine's
+    # chord over 0.1 ms steps, which puts the crossing within about 1 us of the sine's
+    expect = math.asin(1 / 1.2) / (2 * math.pi * 50)
+    assert abs(trip - expect) < 2e-6
+
+
+def test_trip_times_at_2_3_6_ir_lie_in_manufacturer_like_bands(make_slave, vrs):
+    bands = {2: (60, 200), 3: (25, 110), 6: (5, 20)}
+    for x, (lo, hi) in bands.items():
+        f = initialized(make_slave(f"x{x}"), vrs)
+        _, trip = run_dc(f, vrs, 0.0, x * IR, 600.0, h=0.5)
+        print(f"{x} Ir from cold: trip after {trip:.2f} s (band {lo}-{hi} s)")
+        assert trip is not None and lo < trip < hi
+
+
+def test_hotter_ambient_trips_sooner(make_slave, vrs):
+    times = {}
+    for amb in (313.15, 323.15):
+        f = initialized(make_slave(f"amb{amb}"), vrs, {"ambient_temperature": amb})
+        _, times[amb] = run_dc(f, vrs, 0.0, 1.30 * IR, 7200.0)
+    print(f"1.30 Ir from cold: {times[313.15]:.1f} s at 40 degC, {times[323.15]:.1f} s at 50 degC")
+    assert times[323.15] < times[313.15]
