@@ -1,0 +1,33 @@
+//! Shared fixtures of the flexible-body tests: a slender steel strip and the analytic beam formulas.
+#![allow(dead_code)]
+
+use flextrip::flex::{BeamModel, Section};
+
+/// Beam length, m.
+pub const L: f64 = 1.0;
+
+/// A 10 mm x 10 mm steel section: E = 2.1e11 Pa, rho = 7850 kg/m^3.
+pub fn steel() -> Section {
+    Section::rectangle(2.1e11, 7850.0, 0.01, 0.01)
+}
+
+/// Straight uniform beam along x, `n` elements.
+pub fn beam(n: usize) -> BeamModel {
+    BeamModel::straight(L, n, steel()).unwrap()
+}
+
+/// Euler-Bernoulli bending frequency (beta_n L)^2 sqrt(EI / (rho A L^4)), rad/s.
+pub fn bending_omega(beta_l: f64) -> f64 {
+    let s = steel();
+    beta_l * beta_l * (s.bending_stiffness() / (s.mass_per_length() * L.powi(4))).sqrt()
+}
+
+/// beta_n L of the clamped-free beam (roots of cos x cosh x = -1).
+pub const CLAMPED_FREE: [f64; 4] = [1.875104, 4.694091, 7.854757, 10.995541];
+/// beta_n L of the free-free beam (roots of cos x cosh x = 1).
+pub const FREE_FREE: [f64; 3] = [4.730041, 7.853205, 10.995608];
+
+/// Relative error |a - b| / |b|.
+pub fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
