@@ -10,9 +10,11 @@ mod fe;
 mod geometric;
 mod invariants;
 mod loads;
+mod matrix_market;
 mod nodes;
 mod reduce;
 mod space;
+mod superelement;
 
 pub use body::{DEFAULT_DAMPING_RATIO, NodeShape, ReducedBody};
 pub use craig_bampton::{CraigBampton, ModalBasis, ModeSelection, fe_omegas, orthogonalize};
@@ -23,5 +25,9 @@ pub use fe::{BeamElement, BeamModel, dofs_of_nodes};
 pub use geometric::{GeometricStiffness, NodeForceStiffness, UnitLoad, unit_geometric_stiffness};
 pub use invariants::Invariants;
 pub use loads::ProjectedLoad;
+pub use matrix_market::{
+    Symmetry, format_matrix_market, parse_matrix_market, read_matrix_market, write_matrix_market,
+};
 pub use reduce::{PLANAR_RIGID_MODES, Reduction};
 pub use space::{ModalSpace, SpaceNode};
+pub use superelement::Superelement;
