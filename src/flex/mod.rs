@@ -13,7 +13,9 @@ mod loads;
 mod matrix_market;
 mod nodes;
 mod reduce;
+mod report;
 mod space;
+mod spec;
 mod superelement;
 
 pub use body::{DEFAULT_DAMPING_RATIO, NodeShape, ReducedBody};
@@ -29,5 +31,9 @@ pub use matrix_market::{
     Symmetry, format_matrix_market, parse_matrix_market, read_matrix_market, write_matrix_market,
 };
 pub use reduce::{PLANAR_RIGID_MODES, Reduction};
+pub use report::{body_modes_report, modes_report};
 pub use space::{ModalSpace, SpaceNode};
+pub use spec::{
+    DEFAULT_MODES, FlexBodySpec, PreloadSpec, SuperelementSpec, parse_flex_bodies, read_flex_bodies,
+};
 pub use superelement::Superelement;
