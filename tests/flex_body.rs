@@ -277,3 +277,25 @@ fn projected_loads_give_static_cantilever_deflections() {
         assert!((x - y).abs() < 1e-12, "{a:?} vs {b:?}");
     }
 }
+
+#[test]
+fn truncated_body_is_the_leading_block_of_the_full_one() {
+    let full = floating();
+    let cut = full.truncated(4);
+    assert_eq!(cut.mode_count(), 4);
+    let q4 = sample_q(4, 0.02);
+    let mut qfull = q4.clone();
+    qfull.resize(full.mode_count(), 0.0);
+    let (n, nc) = (full.coordinate_count(), cut.coordinate_count());
+    let mut mf = DMat::zeros(n, n);
+    let mut mc = DMat::zeros(nc, nc);
+    full.mass_matrix(0.4, &qfull, &mut mf);
+    cut.mass_matrix(0.4, &q4, &mut mc);
+    for i in 0..nc {
+        for j in 0..nc {
+            assert!((mf[(i, j)] - mc[(i, j)]).abs() < 1e-15);
+        }
+    }
+    assert_eq!(cut.geometric.as_ref().unwrap().centrifugal.nrows(), 4);
+    assert_eq!(cut.omegas[..], full.omegas[..4]);
+}

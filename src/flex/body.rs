@@ -260,6 +260,48 @@ impl ReducedBody {
         }
     }
 
+    /// The body with only its `n` lowest modes (for a truncation chosen from the integrator's step).
+    /// Exact: every invariant is linear or bilinear in the modes, so truncation is slicing.
+    #[must_use]
+    pub fn truncated(&self, n: usize) -> ReducedBody {
+        let n = n.min(self.mode_count());
+        let sq = |m: &DMat| DMat::from_fn(n, n, |i, j| m[(i, j)]);
+        let cut = |v: &[f64]| v[..n].to_vec();
+        let inv = &self.invariants;
+        ReducedBody {
+            name: self.name.clone(),
+            invariants: Invariants {
+                mass: inv.mass,
+                first_moment: inv.first_moment,
+                modal_first_moment: [
+                    cut(&inv.modal_first_moment[0]),
+                    cut(&inv.modal_first_moment[1]),
+                ],
+                polar_moment: inv.polar_moment,
+                polar_moment_modal: cut(&inv.polar_moment_modal),
+                rotation_coupling: cut(&inv.rotation_coupling),
+                modal_mass: sq(&inv.modal_mass),
+                coriolis: sq(&inv.coriolis),
+            },
+            omegas: cut(&self.omegas),
+            damping_ratios: cut(&self.damping_ratios),
+            modal_stiffness: sq(&self.modal_stiffness),
+            modal_damping: sq(&self.modal_damping),
+            shapes: DMat::from_fn(self.shapes.nrows(), n, |i, j| self.shapes[(i, j)]),
+            nodes: self
+                .nodes
+                .iter()
+                .map(|s| NodeShape {
+                    position: s.position,
+                    translation: [cut(&s.translation[0]), cut(&s.translation[1])],
+                    rotation: cut(&s.rotation),
+                    dofs: s.dofs,
+                })
+                .collect(),
+            geometric: self.geometric.as_ref().map(|g| g.truncated(n)),
+        }
+    }
+
     /// Strain energy 1/2 q^T K_qq q, J.
     #[must_use]
     pub fn strain_energy(&self, q: &[f64]) -> f64 {

@@ -151,6 +151,25 @@ impl GeometricStiffness {
         })
     }
 
+    /// The matrices of the `n` lowest modes only.
+    #[must_use]
+    pub fn truncated(&self, n: usize) -> Self {
+        let sq = |m: &DMat| DMat::from_fn(n, n, |i, j| m[(i, j)]);
+        GeometricStiffness {
+            centrifugal: sq(&self.centrifugal),
+            acceleration: [sq(&self.acceleration[0]), sq(&self.acceleration[1])],
+            node_forces: self
+                .node_forces
+                .iter()
+                .map(|c| NodeForceStiffness {
+                    node: c.node,
+                    direction: c.direction,
+                    matrix: sq(&c.matrix),
+                })
+                .collect(),
+        }
+    }
+
     /// out = omega^2 K_c + a_x K_ax + a_y K_ay + sum_i F_i K_i: the geometric stiffness for spin
     /// rate `omega` (rad/s), frame acceleration `accel` (body frame, m/s^2) and node forces `forces`
     /// (N, one per node-force case; missing ones count as zero). Allocation-free.
