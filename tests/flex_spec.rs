@@ -84,6 +84,17 @@ fn bad_specs_are_errors_naming_the_body() {
     assert!(
         matches!(spec.build(Path::new(".")), Err(FlexError::InvalidSpec { body, .. }) if body == "cantilever")
     );
+    let mut se = spec.clone();
+    se.superelement = Some(flextrip::flex::SuperelementSpec {
+        mass: "m.mtx".into(),
+        stiffness: "k.mtx".into(),
+        skew_mass: None,
+        nodes: vec![[0.0, 0.0]],
+    });
+    assert!(matches!(
+        se.build(Path::new(".")),
+        Err(FlexError::InvalidSpec { .. })
+    ));
     let bad = parse_flex_bodies(
         "[[flex_bodies]]\nname = \"x\"\nmodes = \"four\"\n",
         "bad.toml",

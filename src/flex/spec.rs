@@ -213,6 +213,18 @@ impl FlexBodySpec {
     /// # Errors
     /// Any error of the geometry, the reduction or the superelement files.
     pub fn build(&self, base_dir: &Path) -> Result<ReducedBody, FlexError> {
+        let beam_keys = !self.nodes.is_empty()
+            || !self.sections.is_empty()
+            || !self.boundary_nodes.is_empty()
+            || !self.preloads.is_empty()
+            || self.modes.is_some()
+            || self.cutoff_hz.is_some();
+        if self.superelement.is_some() && beam_keys {
+            return Err(FlexError::spec(
+                &self.name,
+                "a superelement body takes only name, clamped_nodes, damping_ratios and superelement",
+            ));
+        }
         let r = if self.superelement.is_some() {
             self.superelement(base_dir)?.reduce(
                 &self.name,
@@ -259,7 +271,7 @@ pub fn parse_flex_bodies(text: &str, label: &str) -> Result<Vec<FlexBodySpec>, F
             path: label.to_string(),
             line: e
                 .span()
-                .map(|s| text[..s.start.min(text.len())].lines().count().max(1))
+                .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1)
                 .unwrap_or(0),
             message: e.message().to_string(),
         })
