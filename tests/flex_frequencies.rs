@@ -97,14 +97,7 @@ fn free_free_beam_has_three_rigid_modes_then_bending_issue_3() {
         assert!(e < 1e-4, "mode {} error {e}", n + 1);
     }
     // The floating CB body (both ends as interface) drops exactly those three.
-    let cb = CraigBampton::reduce(
-        &fe.stiffness(),
-        &fe.mass(),
-        &[],
-        &dofs_of_nodes(&[0, 20]),
-        ModeSelection::Count(6),
-    )
-    .unwrap();
+    let (_, cb) = free_free_cb(6);
     let modal = cb.orthogonalize(3).unwrap();
     assert_eq!(modal.omegas.len(), 6 + 6 - 3);
     for (n, bl) in FREE_FREE.iter().enumerate() {

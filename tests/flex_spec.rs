@@ -121,15 +121,7 @@ fn superelement_body_in_a_model_file_is_reported() {
     let dir =
         PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("se_model_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let fe = beam(20);
-    let cb = CraigBampton::reduce(
-        &fe.stiffness(),
-        &fe.mass(),
-        &[],
-        &dofs_of_nodes(&[0, 20]),
-        ModeSelection::Count(4),
-    )
-    .unwrap();
+    let (fe, cb) = free_free_cb(4);
     Superelement::from_craig_bampton(&cb, None, vec![fe.nodes[0], fe.nodes[20]])
         .write(&dir.join("m.mtx"), &dir.join("k.mtx"), None)
         .unwrap();

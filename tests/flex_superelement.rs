@@ -100,15 +100,7 @@ fn floating_superelement_round_trip_gives_same_frequencies_issue_3() {
 
 #[test]
 fn clamped_superelement_matches_clamped_reduction() {
-    let fe = beam(20);
-    let cb = CraigBampton::reduce(
-        &fe.stiffness(),
-        &fe.mass(),
-        &[],
-        &dofs_of_nodes(&[0, 20]),
-        ModeSelection::Count(4),
-    )
-    .unwrap();
+    let (fe, cb) = free_free_cb(4);
     let se = Superelement::from_craig_bampton(
         &cb,
         Some(&fe.skew_mass()),

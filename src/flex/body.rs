@@ -18,7 +18,7 @@
 //! modes).
 
 use super::FlexError;
-use super::craig_bampton::ModalBasis;
+use super::craig_bampton::{ModalBasis, to_hz};
 use super::eigen::congruence;
 use super::geometric::GeometricStiffness;
 use super::invariants::Invariants;
@@ -158,10 +158,7 @@ impl ReducedBody {
     /// Frequencies of the retained modes, Hz.
     #[must_use]
     pub fn frequencies_hz(&self) -> Vec<f64> {
-        self.omegas
-            .iter()
-            .map(|w| w / (2.0 * std::f64::consts::PI))
-            .collect()
+        to_hz(&self.omegas)
     }
 
     /// First moment s(q) = s0 + E_bar q, body frame, kg.m.

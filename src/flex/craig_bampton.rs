@@ -46,14 +46,20 @@ pub struct ModalBasis {
     pub omegas: Vec<f64>,
 }
 
+/// Circular frequencies (rad/s) to frequencies (Hz).
+#[must_use]
+pub fn to_hz(omegas: &[f64]) -> Vec<f64> {
+    omegas
+        .iter()
+        .map(|w| w / (2.0 * std::f64::consts::PI))
+        .collect()
+}
+
 impl ModalBasis {
     /// Frequencies of the retained modes, Hz.
     #[must_use]
     pub fn frequencies_hz(&self) -> Vec<f64> {
-        self.omegas
-            .iter()
-            .map(|w| w / (2.0 * std::f64::consts::PI))
-            .collect()
+        to_hz(&self.omegas)
     }
 }
 
@@ -168,11 +174,7 @@ pub fn orthogonalize(
     if !separated {
         return Err(FlexError::RigidModes {
             expected: rigid_modes,
-            lowest_hz: omegas
-                .iter()
-                .take(rigid_modes + 1)
-                .map(|w| w / (2.0 * std::f64::consts::PI))
-                .collect(),
+            lowest_hz: to_hz(&omegas[..(rigid_modes + 1).min(n)]),
         });
     }
     let cols: Vec<usize> = (rigid_modes..n).collect();

@@ -60,7 +60,7 @@ mod spec;
 mod superelement;
 
 pub use body::{DEFAULT_DAMPING_RATIO, NodeShape, ReducedBody};
-pub use craig_bampton::{CraigBampton, ModalBasis, ModeSelection, fe_omegas, orthogonalize};
+pub use craig_bampton::{CraigBampton, ModalBasis, ModeSelection, fe_omegas, orthogonalize, to_hz};
 pub use eigen::{GeneralizedEigen, generalized_eigen};
 pub use element::Section;
 pub use error::FlexError;

@@ -22,7 +22,7 @@
 
 use super::FlexError;
 use super::body::ReducedBody;
-use super::craig_bampton::ModeSelection;
+use super::craig_bampton::{ModeSelection, to_hz};
 use super::element::Section;
 use super::fe::BeamModel;
 use super::reduce::Reduction;
@@ -247,9 +247,7 @@ impl FlexBodySpec {
             return Ok(None);
         }
         let w = self.reduction()?.full_fe_omegas(&self.beam_model()?)?;
-        Ok(Some(
-            w.iter().map(|w| w / (2.0 * std::f64::consts::PI)).collect(),
-        ))
+        Ok(Some(to_hz(&w)))
     }
 }
 

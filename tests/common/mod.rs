@@ -1,7 +1,7 @@
 //! Shared fixtures of the flexible-body tests: a slender steel strip and the analytic beam formulas.
 #![allow(dead_code)]
 
-use flextrip::flex::{BeamModel, Section};
+use flextrip::flex::{BeamModel, CraigBampton, ModeSelection, Section, dofs_of_nodes};
 
 /// Beam length, m.
 pub const L: f64 = 1.0;
@@ -30,4 +30,18 @@ pub const FREE_FREE: [f64; 3] = [4.730041, 7.853205, 10.995608];
 /// Relative error |a - b| / |b|.
 pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
+}
+
+/// Craig-Bampton basis of the free 20-element beam with both ends as interface.
+pub fn free_free_cb(modes: usize) -> (BeamModel, CraigBampton) {
+    let fe = beam(20);
+    let cb = CraigBampton::reduce(
+        &fe.stiffness(),
+        &fe.mass(),
+        &[],
+        &dofs_of_nodes(&[0, 20]),
+        ModeSelection::Count(modes),
+    )
+    .unwrap();
+    (fe, cb)
 }
