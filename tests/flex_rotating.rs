@@ -118,3 +118,49 @@ fn axial_end_load_stiffens_pinned_beam_as_closed_form() {
     // The clamped-frame path: dofs_of_nodes is the clamp of a node.
     assert_eq!(dofs_of_nodes(&[2]), vec![6, 7, 8]);
 }
+
+#[test]
+fn unit_load_axial_forces_match_closed_forms() {
+    // Cantilever along +x clamped at x = 0: the centrifugal case (1 rad/s) has
+    // N(x) = rho A (L^2 - x^2) / 2; a frame acceleration of 1 m/s^2 along -x loads it with +rho A
+    // along x, N(x) = rho A (L - x). K_g from the static unit solution must equal K_g of these laws.
+    let fe = beam(10);
+    let mu = steel().mass_per_length();
+    let supports = dofs_of_nodes(&[0]);
+    let x = |e: usize, xi: f64| {
+        fe.nodes[fe.elements[e].nodes[0]].x * (1.0 - xi) + fe.nodes[fe.elements[e].nodes[1]].x * xi
+    };
+    let cases = [
+        (
+            UnitLoad::Centrifugal,
+            fe.geometric_stiffness(|e, xi| 0.5 * mu * (L * L - x(e, xi).powi(2))),
+        ),
+        (
+            UnitLoad::FrameAcceleration {
+                direction: -Vec2::x(),
+            },
+            fe.geometric_stiffness(|e, xi| mu * (L - x(e, xi))),
+        ),
+        (
+            UnitLoad::NodeForce {
+                node: 10,
+                direction: Vec2::x(),
+            },
+            fe.geometric_stiffness(|_, _| 1.0),
+        ),
+    ];
+    for (load, exact) in cases {
+        let kg = unit_geometric_stiffness(&fe, &supports, &load).unwrap();
+        let scale = (0..kg.nrows())
+            .map(|i| exact[(i, i)].abs())
+            .fold(0.0, f64::max);
+        for i in 0..kg.nrows() {
+            for j in 0..kg.ncols() {
+                assert!(
+                    (kg[(i, j)] - exact[(i, j)]).abs() < 1e-9 * scale,
+                    "{load:?} [{i},{j}]"
+                );
+            }
+        }
+    }
+}

@@ -80,6 +80,11 @@ fn bad_specs_are_errors_naming_the_body() {
         Err(FlexError::InvalidSpec { .. })
     ));
     spec.boundary_nodes = vec![];
+    let mut free = spec.clone();
+    free.clamped_nodes.clear();
+    assert!(
+        matches!(free.build(Path::new(".")), Err(FlexError::InvalidSpec { reason, .. }) if reason.contains("boundary"))
+    );
     spec.sections[0].area = -1.0;
     assert!(
         matches!(spec.build(Path::new(".")), Err(FlexError::InvalidSpec { body, .. }) if body == "cantilever")

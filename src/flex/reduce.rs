@@ -79,6 +79,12 @@ impl Reduction {
     ) -> Result<(CraigBampton, ModalBasis), FlexError> {
         fe.check_nodes(name, &self.clamped_nodes)?;
         fe.check_nodes(name, &self.boundary_nodes)?;
+        if self.is_floating() && self.boundary_nodes.is_empty() {
+            return Err(FlexError::spec(
+                name,
+                "a floating body needs at least one boundary node (its joints)",
+            ));
+        }
         if let Some(n) = self
             .boundary_nodes
             .iter()
