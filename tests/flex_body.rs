@@ -73,8 +73,37 @@ fn invariants_of_uniform_cantilever_match_closed_forms_issue_3() {
         }
     }
     assert!(inv.coriolis[(0, 1)].abs() < 1e-12);
-    // Bending-axial coupling is non-zero: G = int rho (u_i v_j - v_i u_j).
-    assert!(inv.coriolis[(0, ax)].abs() > 1e-3);
+    // Bending-axial coupling G_1a = int rho A v_1 u_a dx, by direct integration of the analytic shapes
+    // (composite Simpson, 2000 intervals) with the signs of the FE modes.
+    let (bl, n_int) = (CLAMPED_FREE[0], 2000);
+    let psi = |x: f64| {
+        let z = bl * x / L;
+        z.cosh() - z.cos() - sigma(bl) * (z.sinh() - z.sin())
+    };
+    let f = |x: f64| psi(x) * (pi * x / (2.0 * L)).sin();
+    let h = L / n_int as f64;
+    let simpson: f64 = (0..=n_int)
+        .map(|i| {
+            let w = if i == 0 || i == n_int {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
+            w * f(i as f64 * h)
+        })
+        .sum::<f64>()
+        * h
+        / 3.0;
+    let signs = inv.modal_first_moment[1][0].signum() * ex.signum();
+    let g_exact = signs * 2f64.sqrt() / L * simpson;
+    let e5 = rel(inv.coriolis[(0, ax)], g_exact);
+    println!(
+        "Coriolis G(bending 1, axial 1) = {:.6e}, rel. error {e5:.2e}",
+        inv.coriolis[(0, ax)]
+    );
+    assert!(e5 < 1e-5);
 }
 
 fn floating() -> ReducedBody {
