@@ -1,5 +1,10 @@
 //! Time to reduce a 40-element cantilever with the tip as interface and 6 fixed-interface modes
 //! (issue 3), plus the per-step evaluations the engine does in its hot loop.
+//!
+//! `cargo bench --bench flex_reduce -- --warm-up-time 1 --measurement-time 3` on the shared 2-core
+//! development machine (2026-12-14), criterion medians: Craig-Bampton + orthogonalization 1.31 ms;
+//! the complete `ReducedBody` (plus invariants and three geometric unit load cases) 2.31 ms;
+//! M(q) + quadratic-velocity forces for 9 modes 322 ns.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use flextrip::flex::{BeamModel, CraigBampton, ModeSelection, Reduction, Section, dofs_of_nodes};
