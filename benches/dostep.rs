@@ -34,7 +34,8 @@ fn bench(c: &mut Criterion) {
         let w = 2.0 * std::f64::consts::PI * 50.0;
         b.iter(|| {
             s.set_real(1, 200.0 * (w * t).sin()).unwrap();
-            s.set_input_derivative(1, 1, 200.0 * w * (w * t).cos()).unwrap();
+            s.set_input_derivative(1, 1, 200.0 * w * (w * t).cos())
+                .unwrap();
             s.do_step(t, 1e-5).unwrap();
             t += 1e-5;
             black_box(s.breaker().voltage())

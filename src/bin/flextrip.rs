@@ -3,6 +3,8 @@
 //! ```text
 //! flextrip package [--lib PATH] [--out PATH]   build fmu/FlexTrip.fmu from the release library
 //! flextrip describe [--xml]                    print the variable table (or modelDescription.xml)
+//! flextrip modes MODEL                         Craig-Bampton frequencies of each flexible body beside
+//!                                              the full-FE ones
 //! ```
 
 use flextrip::breaker::variables::{VARIABLES, Value};
@@ -13,7 +15,8 @@ use std::process::ExitCode;
 
 const USAGE: &str = "usage:
   flextrip package [--lib target/release/libflextrip.so] [--out fmu/FlexTrip.fmu]
-  flextrip describe [--xml]";
+  flextrip describe [--xml]
+  flextrip modes MODEL";
 
 fn option(args: &[String], name: &str, default: &str) -> Result<PathBuf, String> {
     match args.iter().position(|a| a == name) {
@@ -76,16 +79,32 @@ fn describe(args: &[String]) -> Result<(), String> {
     }
 }
 
+fn modes(args: &[String]) -> Result<(), String> {
+    match args {
+        [model] => {
+            let report = flextrip::flex::modes_report(std::path::Path::new(model))
+                .map_err(|e| format!("modes: {e}"))?;
+            print!("{report}");
+            Ok(())
+        }
+        _ => Err(format!("modes: expected one model file\n{USAGE}")),
+    }
+}
+
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("package") => package(&args[1..]),
         Some("describe") => describe(&args[1..]),
+        Some("modes") => modes(&args[1..]),
         Some("-h" | "--help") => {
             println!("{USAGE}");
             Ok(())
         }
-        _ => Err(format!("unknown or missing command\n{USAGE}")),
+        _ => {
+            eprintln!("flextrip: unknown or missing command\n{USAGE}");
+            return ExitCode::from(2);
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
