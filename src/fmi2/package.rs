@@ -26,6 +26,9 @@ fn files_under(dir: &Path, prefix: &str, out: &mut Vec<(String, PathBuf)>) -> st
     }
     for entry in std::fs::read_dir(dir)? {
         let entry = entry?;
+        if entry.file_name().to_string_lossy().starts_with('.') {
+            continue;
+        }
         let name = format!("{prefix}{}", entry.file_name().to_string_lossy());
         if entry.file_type()?.is_dir() {
             files_under(&entry.path(), &format!("{name}/"), out)?;
