@@ -195,6 +195,12 @@ impl Breaker {
         &self.calibration
     }
 
+    /// Whether events were recorded since the last [`Breaker::drain_events`].
+    #[must_use]
+    pub fn has_events(&self) -> bool {
+        !self.events.is_empty()
+    }
+
     /// Takes the events recorded since the last call.
     pub fn drain_events(&mut self) -> std::vec::Drain<'_, Event> {
         self.events.drain(..)

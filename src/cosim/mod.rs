@@ -161,9 +161,14 @@ impl Simulation {
         self.last_successful_time
     }
 
-    /// Takes the model's events since the last call.
+    /// Takes the model's events since the last call (no allocation when there are none, the usual
+    /// case of a step).
     pub fn drain_events(&mut self) -> Vec<Event> {
-        self.breaker.drain_events().collect()
+        if self.breaker.has_events() {
+            self.breaker.drain_events().collect()
+        } else {
+            Vec::new()
+        }
     }
 
     /// The model (read-only).

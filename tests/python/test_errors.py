@@ -109,11 +109,11 @@ def test_unknown_log_category_and_percent_arrive_intact(make_slave):
 
 def test_model_exchange_functions_report_an_error(make_slave):
     s = make_slave()
-    expect_error(s, lambda: s.fmu.fmi2EnterEventMode(s.fmu.component) if False else _call_me(s), "Co-Simulation only")
+    expect_error(s, lambda: _call_enter_event_mode(s), "Co-Simulation only")
 
 
-def _call_me(s):
-    from fmpy.fmi2 import fmi2Status
+def _call_enter_event_mode(s):
+    """FMU2Slave has no wrapper for this Model Exchange function: call the export directly."""
     import ctypes
 
     fn = getattr(s.fmu.dll, "fmi2EnterEventMode")

@@ -7,16 +7,22 @@ use crate::fmi2::instance::{Instance, Snapshot};
 use crate::fmi2::states::{State, mask};
 use crate::fmi2::types::*;
 
-/// The snapshot behind `s`, if this instance issued it.
-fn ours(inst: &Instance, s: fmi2FMUstate) -> Result<&'static mut Snapshot, FmiError> {
-    let addr = s as usize;
-    if s.is_null() || !inst.snapshots.contains(&addr) {
+/// The snapshot behind `s`, if this instance issued it and has not freed it.
+fn ours(inst: &Instance, s: fmi2FMUstate) -> Result<*mut Snapshot, FmiError> {
+    if s.is_null() || !inst.snapshots.contains(&(s as usize)) {
         return Err(FmiError::error(
             "FMUstate was not created by this instance (or was already freed)",
         ));
     }
-    // SAFETY: the address is one this instance produced with Box::into_raw and has not freed.
-    Ok(unsafe { &mut *(s.cast::<Snapshot>()) })
+    Ok(s.cast::<Snapshot>())
+}
+
+/// Reads the snapshot behind `s`.
+fn read(inst: &Instance, s: fmi2FMUstate) -> Result<&Snapshot, FmiError> {
+    let p = ours(inst, s)?;
+    // SAFETY: `p` is a live Box this instance produced (checked by `ours`); it is freed only through
+    // fmi2FreeFMUstate/fmi2FreeInstance on this instance, which cannot run during this call.
+    Ok(unsafe { &*p })
 }
 
 /// Hands `sim` out as an FMU state, reusing `*slot` if it already holds one of ours.
@@ -27,9 +33,10 @@ fn store(inst: &mut Instance, slot: *mut fmi2FMUstate, sim: Simulation) -> Resul
     // SAFETY: non-NULL out-parameter of type fmi2FMUstate*, valid during the call.
     let existing = unsafe { *slot };
     if !existing.is_null()
-        && let Ok(snap) = ours(inst, existing)
+        && let Ok(p) = ours(inst, existing)
     {
-        **snap = sim;
+        // SAFETY: as in `read`, and no other reference to the snapshot exists during this call.
+        unsafe { **p = sim };
         return Ok(());
     }
     let raw = Box::into_raw(Box::new(Box::new(sim)));
@@ -59,7 +66,7 @@ pub extern "C" fn fmi2GetFMUstate(c: fmi2Component, s: *mut fmi2FMUstate) -> fmi
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2SetFMUstate(c: fmi2Component, s: fmi2FMUstate) -> fmi2Status {
     with_instance(c, "fmi2SetFMUstate", mask::SET_FMU_STATE, |inst| {
-        let sim = ours(inst, s)?.as_ref().clone();
+        let sim = read(inst, s)?.as_ref().clone();
         inst.state = state_of(&sim);
         inst.sim = sim;
         Ok(fmi2Status::fmi2OK)
@@ -97,7 +104,7 @@ pub extern "C" fn fmi2SerializedFMUstateSize(
         "fmi2SerializedFMUstateSize",
         mask::GET_FMU_STATE,
         |inst| {
-            let n = ours(inst, s)?.serialize().len();
+            let n = read(inst, s)?.serialize().len();
             write(size, n, "size")?;
             Ok(fmi2Status::fmi2OK)
         },
@@ -112,7 +119,7 @@ pub extern "C" fn fmi2SerializeFMUstate(
     size: usize,
 ) -> fmi2Status {
     with_instance(c, "fmi2SerializeFMUstate", mask::GET_FMU_STATE, |inst| {
-        let data = ours(inst, s)?.serialize();
+        let data = read(inst, s)?.serialize();
         if size < data.len() {
             return Err(FmiError::error(format!(
                 "buffer of {size} bytes is smaller than the serialized state ({} bytes)",
