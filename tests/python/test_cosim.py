@@ -149,3 +149,21 @@ def test_variable_communication_steps_land_on_the_requested_times(make_slave, vr
         f.doStep(t, h)
         t += h
     assert f.getRealStatus(2) == pytest.approx(t, abs=0)  # fmi2LastSuccessfulTime
+
+
+def test_two_instances_stepped_from_two_threads_match_sequential_runs(make_slave, vrs):
+    import threading
+
+    def run(f, out):
+        _, out[:] = run_steps(f, vrs, 0.0, 2000, 0.05, 5 * IN)
+
+    seq = []
+    run(initialized(make_slave("seq"), vrs), seq)
+    a, b = initialized(make_slave("ta"), vrs), initialized(make_slave("tb"), vrs)
+    ra, rb = [], []
+    threads = [threading.Thread(target=run, args=(a, ra)), threading.Thread(target=run, args=(b, rb))]
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join()
+    assert ra == seq and rb == seq
