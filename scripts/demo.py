@@ -1,50 +1,18 @@
 """FlexTrip demo through fmpy: an overload (thermal release), an instantaneous case (magnetic release)
 and the time-current characteristic. Prints the trip times and writes out/demo.png."""
 import math
-import pathlib
 import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-from fmpy import extract, read_model_description  # noqa: E402
-from fmpy.fmi2 import FMU2Slave  # noqa: E402
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-FMU = ROOT / "fmu" / "FlexTrip.fmu"
+from flextrip_tools.instance import ROOT, Package  # noqa: E402
+from flextrip_tools.trip_curve import curve as trip_curve  # noqa: E402
+
 OUT = ROOT / "out"
 IN = 160.0
-
-
-class Breaker:
-    def __init__(self, md, unzipdir, name, params=None):
-        self.vr = {v.name: v.valueReference for v in md.modelVariables}
-        self.f = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier="FlexTrip", instanceName=name)
-        self.f.instantiate()
-        self.f.setupExperiment(startTime=0.0)
-        for k, v in (params or {}).items():
-            self.f.setReal([self.vr[k]], [v])
-        self.f.enterInitializationMode()
-        self.f.exitInitializationMode()
-        self.t = 0.0
-
-    def step(self, current, h, slope=0.0):
-        self.f.setReal([self.vr["current"]], [current])
-        if slope:
-            self.f.setRealInputDerivatives([self.vr["current"]], [1], [slope])
-        self.f.doStep(self.t, h)
-        self.t += h
-
-    def get(self, *names):
-        return self.f.getReal([self.vr[n] for n in names])
-
-    def tripped(self):
-        return self.f.getBoolean([self.vr["trip.tripped"]])[0]
-
-    def close(self):
-        self.f.terminate()
-        self.f.freeInstance()
 
 
 def progress(msg):
@@ -52,12 +20,11 @@ def progress(msg):
 
 
 def main():
-    md = read_model_description(str(FMU))
-    unzipdir = extract(str(FMU))
+    pkg = Package()
     OUT.mkdir(exist_ok=True)
 
     progress("overload: 3 Ir DC from cold at 40 degC, 1 s steps")
-    b = Breaker(md, unzipdir, "overload")
+    b = pkg.instance("overload")
     ov = {"t": [], "Tc": [], "Tb": [], "Fb": []}
     while b.t < 300.0:
         b.step(3 * IN, 1.0)
@@ -68,7 +35,7 @@ def main():
     b.close()
 
     progress("instantaneous: 1.2 Ii at 50 Hz from a voltage zero, 0.1 ms steps")
-    b = Breaker(md, unzipdir, "instantaneous")
+    b = pkg.instance("instantaneous")
     w, amp, h = 2 * math.pi * 50, math.sqrt(2) * 1.2 * 10 * IN, 1e-4
     ins = {"t": [], "i": [], "Fem": [], "u": []}
     t_inst = None
@@ -83,13 +50,7 @@ def main():
     b.close()
 
     progress("time-current characteristic: 1.2 ... 9 Ir from cold")
-    curve = []
-    for x in [1.2, 1.3, 1.5, 2, 3, 4, 6, 8, 9]:
-        b = Breaker(md, unzipdir, f"curve{x}")
-        while b.t < 7200.0 and not b.tripped():
-            b.step(x * IN, 0.5 if x > 2 else 2.0)
-        curve.append((x, b.get("trip.time")[0] if b.tripped() else math.nan))
-        b.close()
+    curve = trip_curve(pkg, [1.2, 1.3, 1.5, 2, 3, 4, 6, 8, 9])
 
     print("FlexTrip demo (160 A thermal-magnetic MCCB, Ir = In, Ii = 10 In, 40 degC)")
     print(f"  overload 3 Ir:      thermal release after {t_overload:8.2f} s (bimetal push reached {release:.2f} N)")
