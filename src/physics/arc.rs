@@ -6,7 +6,9 @@
 //!
 //!   u = sign(i) m,   tau dm/dt = U(t) - m,   U = U_electrode + E_column gap + n(t) U_plate,
 //!
-//! a first-order (Cassie-like) lag of the magnitude m towards the static arc voltage U; n(t) grows
+//! a first-order lag of the magnitude m towards the static arc voltage U ("Cassie-like" only in that
+//! one time constant governs the arc's response, as in Cassie's 1939 model; the conductance equation
+//! of that model is not solved here); n(t) grows
 //! linearly from 0 to the plate count over the entry time once the gap reaches a threshold or a delay
 //! after ignition has passed (whichever comes first). Extinction happens at a current zero once the gap
 //! is at least the minimum gap; below it the arc burns through the zero. A current above the minimum
@@ -24,7 +26,9 @@
 //! The alternative law [`ArcLaw::Opener`] is Modelica.Electrical.Analog.Ideal.OpenerWithArc (Modelica
 //! Standard Library, `Interfaces.IdealSwitchWithArc`): u = min(Vmax, V0 + dVdt (t - tSwitch)) sign(i)
 //! from the switching instant tSwitch until the arc quenches at the current zero, with no lag and no
-//! minimum gap.
+//! minimum gap. Here tSwitch is the contact separation (or a re-strike); ignition and re-strike use the
+//! same minimum arc current as the lagged law (Modelica ignites for any non-zero current: the
+//! difference is below 1 A).
 
 /// Which voltage law the arc follows.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -196,6 +200,21 @@ pub enum ArcEvent {
     Restrike(f64, f64, u32),
     /// The contacts touched again, shorting the arc (time s).
     Reclosed(f64),
+}
+
+impl ArcEvent {
+    /// When the event happened, s.
+    #[must_use]
+    pub fn time(&self) -> f64 {
+        match *self {
+            Self::Ignition(t, _)
+            | Self::OpenedWithoutArc(t)
+            | Self::PlatesEntered(t)
+            | Self::Extinction(t, _)
+            | Self::Restrike(t, _, _)
+            | Self::Reclosed(t) => t,
+        }
+    }
 }
 
 /// Capacity of [`ArcEvents`]; one step with a linear current needs at most six.
@@ -1028,13 +1047,8 @@ mod tests {
         assert_eq!(big_log.len(), 3, "{big_log:?}");
         assert_eq!(small_log.len(), 3, "{small_log:?}");
         for (x, y) in big_log.iter().zip(&small_log) {
-            let (tx, ty) = match (x, y) {
-                (ArcEvent::Ignition(a, _), ArcEvent::Ignition(b, _))
-                | (ArcEvent::PlatesEntered(a), ArcEvent::PlatesEntered(b))
-                | (ArcEvent::Extinction(a, _), ArcEvent::Extinction(b, _)) => (*a, *b),
-                _ => panic!("{x:?} vs {y:?}"),
-            };
-            assert!((tx - ty).abs() < 1e-12, "{x:?} vs {y:?}");
+            assert_eq!(std::mem::discriminant(x), std::mem::discriminant(y));
+            assert!((x.time() - y.time()).abs() < 1e-12, "{x:?} vs {y:?}");
         }
         // the 1 ms delay comes before the 4 mm gap (at 2 ms)
         assert!(matches!(big_log[1], ArcEvent::PlatesEntered(t) if (t - 1e-3).abs() < 1e-15));

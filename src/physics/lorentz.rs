@@ -23,8 +23,15 @@
 //! the bare kernel is a^2 / h^2. The force is Eq. (16) for a filament: dF = I dl x B, integrated over
 //! the arm by composite three-point Gauss-Legendre quadrature on equal sub-intervals of each segment.
 //! Everything is per unit i^2 (the same current flows through the whole loop): multiply by i^2.
+//!
+//! B is the field of the whole path, the arm's own segments included (Eq. (16) takes the total B). A
+//! straight arm exerts nothing on itself (its points lie on its own axis, where its field is zero); the
+//! segments of a bent arm do act on one another, and Grassmann's force between parts of an open path
+//! need not cancel, so a bent arm carries a small self-load: it belongs to the model of Eq. (16) as
+//! written, not to the quadrature. The field is computed on the undeformed arm: the elastic deflection
+//! of a flexible arm (a fraction of a mm against gaps of several mm) is not fed back into the geometry.
 
-use crate::math::{MU0, Vec2, cross, rot};
+use crate::math::{MU0, Mat2, Vec2, cross, rot};
 use std::f64::consts::PI;
 
 /// A straight current filament from `a` to `b` (the current flows from `a` to `b`), both in m.
@@ -52,7 +59,11 @@ impl Segment {
     /// The segment turned by `theta` (rad, counterclockwise) about `pivot` (m).
     #[must_use]
     pub fn rotated(&self, pivot: Vec2, theta: f64) -> Self {
-        let r = rot(theta);
+        self.turned(pivot, &rot(theta))
+    }
+
+    /// The segment turned by the rotation matrix `r` about `pivot` (m).
+    fn turned(&self, pivot: Vec2, r: &Mat2) -> Self {
         Self {
             a: pivot + r * (self.a - pivot),
             b: pivot + r * (self.b - pivot),
@@ -154,16 +165,31 @@ pub enum LorentzError {
     BadRadius(f64),
     /// The arm has no segments.
     EmptyArm,
-    /// A segment (fixed: `false`, arm: `true`; index) has zero length or non-finite ends.
-    BadSegment(bool, usize),
+    /// A segment has zero length or non-finite ends.
+    BadSegment {
+        /// True for an arm segment, false for a fixed one.
+        arm: bool,
+        /// Index of the segment in its list.
+        index: usize,
+    },
     /// The pivot or the bridge has non-finite coordinates.
     BadPoint,
     /// Zero sub-intervals per segment.
     NoSubdivisions,
-    /// The table range (rad) or the number of points is unusable (needs theta_max > 0, >= 5 points).
-    BadTable(f64, usize),
-    /// The output slice for the distributed load has the wrong length (expected, got).
-    OutputLength(usize, usize),
+    /// The table range or the number of points is unusable (needs theta_max > 0, >= 5 points).
+    BadTable {
+        /// Requested upper end of the table, rad.
+        theta_max: f64,
+        /// Requested number of grid points.
+        points: usize,
+    },
+    /// The output slice for the distributed load has the wrong length.
+    OutputLength {
+        /// Number of quadrature points of the arm.
+        expected: usize,
+        /// Length of the slice passed.
+        got: usize,
+    },
 }
 
 impl std::fmt::Display for LorentzError {
@@ -171,18 +197,24 @@ impl std::fmt::Display for LorentzError {
         match self {
             Self::BadRadius(a) => write!(f, "lorentz: conductor radius {a} m is not positive"),
             Self::EmptyArm => write!(f, "lorentz: the moving arm has no segments"),
-            Self::BadSegment(arm, k) => write!(
+            Self::BadSegment { arm, index } => write!(
                 f,
-                "lorentz: {} segment {k} has zero length or non-finite ends",
+                "lorentz: {} segment {index} has zero length or non-finite ends",
                 if *arm { "arm" } else { "fixed" }
             ),
             Self::BadPoint => write!(f, "lorentz: pivot or bridge is not finite"),
             Self::NoSubdivisions => write!(f, "lorentz: zero sub-intervals per segment"),
-            Self::BadTable(t, n) => write!(
+            Self::BadTable {
+                theta_max: t,
+                points: n,
+            } => write!(
                 f,
                 "lorentz: table over 0..{t} rad with {n} points (needs > 0 rad, >= 5 points)"
             ),
-            Self::OutputLength(e, g) => {
+            Self::OutputLength {
+                expected: e,
+                got: g,
+            } => {
                 write!(f, "lorentz: load slice has {g} entries, {e} expected")
             }
         }
@@ -234,7 +266,7 @@ fn finite(v: Vec2) -> bool {
 fn check_segments(segs: &[Segment], arm: bool) -> Result<(), LorentzError> {
     for (k, s) in segs.iter().enumerate() {
         if !(finite(s.a) && finite(s.b)) || s.length() == 0.0 {
-            return Err(LorentzError::BadSegment(arm, k));
+            return Err(LorentzError::BadSegment { arm, index: k });
         }
     }
     Ok(())
@@ -296,16 +328,21 @@ impl LorentzLoop {
     /// frame). Allocation-free.
     #[must_use]
     pub fn field_at(&self, theta: f64, p: Vec2) -> f64 {
+        self.field_turned(&rot(theta), p)
+    }
+
+    /// [`Self::field_at`] with the arm's rotation matrix A(theta_K) already formed.
+    fn field_turned(&self, r: &Mat2, p: Vec2) -> f64 {
         let g = &self.geom;
         let a = g.radius;
         let mut bz: f64 = g.fixed.iter().map(|s| field_z(s, p, a)).sum();
         bz += g
             .arm
             .iter()
-            .map(|s| field_z(&s.rotated(g.pivot, theta), p, a))
+            .map(|s| field_z(&s.turned(g.pivot, r), p, a))
             .sum::<f64>();
         if let Some(b) = g.bridge {
-            let moving = g.pivot + rot(theta) * (b.arm_end - g.pivot);
+            let moving = g.pivot + r * (b.arm_end - g.pivot);
             let seg = if b.into_arm {
                 Segment::new(b.fixed_end, moving)
             } else {
@@ -335,7 +372,10 @@ impl LorentzLoop {
         out: &mut [LoadPoint],
     ) -> Result<LorentzLoad, LorentzError> {
         if out.len() != self.nodes.len() {
-            return Err(LorentzError::OutputLength(self.nodes.len(), out.len()));
+            return Err(LorentzError::OutputLength {
+                expected: self.nodes.len(),
+                got: out.len(),
+            });
         }
         let back = rot(-theta);
         Ok(self.accumulate(theta, |k, p| {
@@ -358,7 +398,7 @@ impl LorentzLoop {
         for (k, node) in self.nodes.iter().enumerate() {
             let x = r * node.x;
             let dl = r * node.dl;
-            let bz = self.field_at(theta, self.geom.pivot + x);
+            let bz = self.field_turned(&r, self.geom.pivot + x);
             let df = Vec2::new(dl.y, -dl.x) * bz;
             force += df;
             torque += cross(x, df);
@@ -402,7 +442,7 @@ impl LorentzTable {
     /// [`LorentzError::BadTable`] unless theta_max is positive and finite and points >= 5.
     pub fn new(lp: &LorentzLoop, theta_max: f64, points: usize) -> Result<Self, LorentzError> {
         if !(theta_max.is_finite() && theta_max > 0.0) || points < 5 {
-            return Err(LorentzError::BadTable(theta_max, points));
+            return Err(LorentzError::BadTable { theta_max, points });
         }
         let step = theta_max / (points - 1) as f64;
         let values: Vec<[f64; 3]> = (0..points)
@@ -695,7 +735,7 @@ mod tests {
         let mut short = vec![LoadPoint::default(); 3];
         assert!(matches!(
             lp.distributed_load(theta, &mut short),
-            Err(LorentzError::OutputLength(_, 3))
+            Err(LorentzError::OutputLength { got: 3, .. })
         ));
     }
 
@@ -742,7 +782,10 @@ mod tests {
         g.arm.push(Segment::new(v(0.0, 0.0), v(0.0, 0.0)));
         assert_eq!(
             LorentzLoop::new(g).unwrap_err(),
-            LorentzError::BadSegment(true, 1)
+            LorentzError::BadSegment {
+                arm: true,
+                index: 1
+            }
         );
         let lp = LorentzLoop::new(hairpin()).unwrap();
         assert!(LorentzTable::new(&lp, 0.5, 4).is_err());
