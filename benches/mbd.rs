@@ -1,0 +1,95 @@
+//! Multibody engine benchmarks (issue 4): wall time to integrate Andrews' squeezing mechanism over
+//! 3 ms (report per simulated second = time / 0.003), with the Newton matrix reused versus refreshed
+//! in every iteration, and the cost of one 10 us communication step of the driven slider-crank.
+
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use flextrip::mbd::model_file::ModelFile;
+use flextrip::mbd::{Integrator, JacobianStrategy, Settings, Stop, System};
+use std::hint::black_box;
+use std::time::Duration;
+
+fn load(name: &str) -> ModelFile {
+    ModelFile::load(&format!(
+        "{}/tests/models/{name}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+}
+
+fn setup(model: &ModelFile, settings: Settings) -> (System, Integrator) {
+    let mut sys = model.build().unwrap();
+    let integ = Integrator::new(&mut sys, settings).unwrap();
+    (sys, integ)
+}
+
+fn run_to(sys: &mut System, integ: &mut Integrator, t: f64) {
+    while let Stop::Event { .. } = integ.advance_to(sys, t).unwrap() {}
+}
+
+fn andrews(c: &mut Criterion) {
+    let model = load("andrews");
+    for (label, rtol, jac) in [
+        ("andrews_3ms_rtol1e-6_reuse", 1e-6, JacobianStrategy::Reuse),
+        (
+            "andrews_3ms_rtol1e-6_refresh",
+            1e-6,
+            JacobianStrategy::RefreshEveryIteration,
+        ),
+        (
+            "andrews_3ms_rtol1e-10_reuse",
+            1e-10,
+            JacobianStrategy::Reuse,
+        ),
+        (
+            "andrews_3ms_rtol1e-10_refresh",
+            1e-10,
+            JacobianStrategy::RefreshEveryIteration,
+        ),
+    ] {
+        let settings = Settings {
+            rtol,
+            atol_q: rtol * 1e-2,
+            atol_v: rtol * 10.0,
+            jacobian: jac,
+            ..model.settings.clone()
+        };
+        c.bench_function(label, |b| {
+            b.iter_batched(
+                || setup(&model, settings.clone()),
+                |(mut sys, mut integ)| {
+                    run_to(&mut sys, &mut integ, 0.003);
+                    black_box(integ.state().q[2])
+                },
+                BatchSize::SmallInput,
+            )
+        });
+    }
+}
+
+fn communication_step(c: &mut Criterion) {
+    let model = load("slider_crank");
+    let settings = Settings {
+        rtol: 1e-6,
+        atol_q: 1e-8,
+        atol_v: 1e-6,
+        h_max: 1e-3,
+        ..model.settings.clone()
+    };
+    let (mut sys, mut integ) = setup(&model, settings);
+    run_to(&mut sys, &mut integ, 1e-3);
+    let mut t = integ.state().t;
+    c.bench_function("slider_crank_do_step_10us", |b| {
+        b.iter(|| {
+            t += 1e-5;
+            run_to(&mut sys, &mut integ, t);
+            black_box(integ.state().q[0])
+        })
+    });
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(3)).sample_size(10);
+    targets = andrews, communication_step
+}
+criterion_main!(benches);

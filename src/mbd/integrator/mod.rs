@@ -1,0 +1,414 @@
+//! The generalized-alpha integrator of DESIGN section 6 for the index-3 DAE of Eq. (6): Newton on the
+//! accelerations with Jacobian reuse ([`newton`]), a local error estimate with step-size control,
+//! internal steps that land exactly on the requested end time, events located on the discrete solution
+//! by the Illinois method to `event_tol` (Eq. (8) sign changes), the step cut there, the topology
+//! switched (Eq. (7)) and positions, velocities, accelerations and multipliers made consistent again
+//! ([`consistent`]). The integrator knows only [`MbsProblem`].
+
+mod consistent;
+mod newton;
+mod settings;
+mod state;
+mod work;
+
+pub use settings::{Coefficients, JacobianStrategy, Settings};
+pub use state::{NewtonMatrix, State, Stats};
+
+use crate::mbd::error::MbdError;
+use crate::mbd::lu::Lu;
+use crate::mbd::problem::MbsProblem;
+use newton::{StepFail, error_norm, try_step};
+use work::Work;
+
+/// Why [`Integrator::advance_to`] returned.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Stop {
+    /// The requested end time was reached exactly.
+    Reached {
+        /// Time, s (equal to the requested end time).
+        t: f64,
+    },
+    /// An event was located, the step cut there and the event handled; call again to continue.
+    Event {
+        /// Located time, s.
+        t: f64,
+        /// Index of the event function.
+        index: usize,
+    },
+}
+
+/// The generalized-alpha integrator: settings, the complete [`State`] and workspaces.
+pub struct Integrator {
+    /// Settings (may be changed between calls; `rho_inf` changes take effect at the next step).
+    pub settings: Settings,
+    state: State,
+    ws: Work,
+}
+
+fn sgn(x: f64, fallback: i8) -> i8 {
+    if x > 0.0 {
+        1
+    } else if x < 0.0 {
+        -1
+    } else {
+        fallback
+    }
+}
+
+impl Integrator {
+    /// Build the integrator for `p` at t = 0: project the initial positions and velocities onto the
+    /// constraints and solve for consistent accelerations and multipliers.
+    pub fn new<P: MbsProblem>(p: &mut P, settings: Settings) -> Result<Self, MbdError> {
+        let (n, nc, ne) = (p.n_q(), p.n_c(), p.n_events());
+        let (q, v) = p.initial_state();
+        if q.len() != n || v.len() != n {
+            return Err(MbdError::StateMismatch {
+                reason: format!("initial state has {} values, expected {n}", q.len()),
+            });
+        }
+        let state = State {
+            t: 0.0,
+            q,
+            v,
+            a: vec![0.0; n],
+            a_aux: vec![0.0; n],
+            lambda: vec![0.0; nc],
+            h: settings.h_init,
+            h_last: 0.0,
+            v_prev: vec![0.0; n],
+            topology: p.initial_topology(),
+            event_sign: vec![1; ne],
+            stats: Stats::default(),
+            newton: NewtonMatrix {
+                lu: Lu::new(n + nc),
+                valid: false,
+                h: settings.h_init,
+            },
+        };
+        let mut me = Self {
+            settings,
+            state,
+            ws: Work::new(n, nc, ne),
+        };
+        me.make_consistent(p, None, true)?;
+        p.events(
+            0.0,
+            &me.state.q,
+            &me.state.v,
+            &me.state.lambda,
+            &me.state.topology,
+            &mut me.ws.g_new,
+        );
+        for i in 0..ne {
+            me.state.event_sign[i] = sgn(me.ws.g_new[i], 1);
+        }
+        Ok(me)
+    }
+
+    /// The complete state (clone it to save, serialize it with serde).
+    #[must_use]
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
+    /// Restore a saved state; continuing from it is bit-identical to continuing from the original.
+    pub fn set_state(&mut self, s: State) -> Result<(), MbdError> {
+        let ok = s.q.len() == self.ws.n
+            && s.v.len() == self.ws.n
+            && s.a.len() == self.ws.n
+            && s.a_aux.len() == self.ws.n
+            && s.v_prev.len() == self.ws.n
+            && s.lambda.len() == self.ws.nc
+            && s.event_sign.len() == self.ws.g_new.len()
+            && s.newton.lu.n == self.ws.nt;
+        if !ok {
+            return Err(MbdError::StateMismatch {
+                reason: "dimensions differ from the problem".into(),
+            });
+        }
+        self.state = s;
+        Ok(())
+    }
+
+    /// Re-project positions (if `positions`), velocities (with an optional impact row) and solve for
+    /// consistent accelerations and multipliers; zero multipliers of inactive rows.
+    fn make_consistent<P: MbsProblem>(
+        &mut self,
+        p: &mut P,
+        impact: Option<(usize, f64)>,
+        positions: bool,
+    ) -> Result<(), MbdError> {
+        let (st, ws) = (&mut self.state, &mut self.ws);
+        if positions {
+            consistent::project_positions(p, st, ws, self.settings.phi_tol * 0.1)?;
+        }
+        consistent::project_velocities(p, st, ws, impact)?;
+        consistent::solve_accelerations(p, st, ws)?;
+        st.h_last = 0.0; // restart: no step history
+        Ok(())
+    }
+
+    fn save_base(&mut self) {
+        let (st, b) = (&self.state, &mut self.ws.base);
+        b.t = st.t;
+        b.q.copy_from_slice(&st.q);
+        b.v.copy_from_slice(&st.v);
+        b.a.copy_from_slice(&st.a);
+        b.a_aux.copy_from_slice(&st.a_aux);
+        b.lambda.copy_from_slice(&st.lambda);
+    }
+
+    fn restore_base(&mut self) {
+        let (st, b) = (&mut self.state, &self.ws.base);
+        st.t = b.t;
+        st.q.copy_from_slice(&b.q);
+        st.v.copy_from_slice(&b.v);
+        st.a.copy_from_slice(&b.a);
+        st.a_aux.copy_from_slice(&b.a_aux);
+        st.lambda.copy_from_slice(&b.lambda);
+    }
+
+    /// A step of size h from the snapshot, retrying once with a fresh matrix if the reused one failed.
+    fn attempt<P: MbsProblem>(&mut self, p: &mut P, h: f64) -> Result<(), StepFail> {
+        let co = Coefficients::new(self.settings.rho_inf);
+        match try_step(p, &mut self.state, &mut self.ws, &self.settings, &co, h) {
+            Err(StepFail::NoConvergence { stale: true }) => {
+                self.state.newton.valid = false;
+                try_step(p, &mut self.state, &mut self.ws, &self.settings, &co, h)
+            }
+            r => r,
+        }
+    }
+
+    /// Event function i after a step of size tau from the snapshot (s).
+    fn event_after<P: MbsProblem>(&mut self, p: &mut P, i: usize, tau: f64) -> Option<f64> {
+        self.attempt(p, tau).ok()?;
+        let st = &self.state;
+        p.events(
+            st.t,
+            &st.q,
+            &st.v,
+            &st.lambda,
+            &st.topology,
+            &mut self.ws.g_new,
+        );
+        Some(self.ws.g_new[i])
+    }
+
+    /// Illinois root finding of event i on (0, h]: returns the step size that just crosses.
+    fn locate<P: MbsProblem>(&mut self, p: &mut P, i: usize, h: f64, g0: f64, gh: f64) -> f64 {
+        let old = self.state.event_sign[i];
+        let crossed = |g: f64| sgn(g, -old) != old;
+        let (mut a, mut fa, mut b, mut fb) = (0.0, g0, h, gh);
+        let mut side = 0i8;
+        for _ in 0..100 {
+            if b - a <= self.settings.event_tol {
+                break;
+            }
+            let mut tau = if fb != fa {
+                b - fb * (b - a) / (fb - fa)
+            } else {
+                0.5 * (a + b)
+            };
+            if !(tau > a && tau < b) {
+                tau = 0.5 * (a + b);
+            }
+            let Some(ft) = self.event_after(p, i, tau) else {
+                tau = 0.5 * (a + b);
+                match self.event_after(p, i, tau) {
+                    Some(ft) if crossed(ft) => {
+                        b = tau;
+                        fb = ft;
+                    }
+                    Some(ft) => {
+                        a = tau;
+                        fa = ft;
+                    }
+                    None => break,
+                }
+                continue;
+            };
+            if crossed(ft) {
+                b = tau;
+                fb = ft;
+                if side == 1 {
+                    fa *= 0.5;
+                }
+                side = 1;
+            } else {
+                a = tau;
+                fa = ft;
+                if side == -1 {
+                    fb *= 0.5;
+                }
+                side = -1;
+            }
+        }
+        b
+    }
+
+    /// Advance with internal adaptive steps until `t_end` (s) is reached exactly or an event occurs.
+    pub fn advance_to<P: MbsProblem>(&mut self, p: &mut P, t_end: f64) -> Result<Stop, MbdError> {
+        loop {
+            let t = self.state.t;
+            let remaining = t_end - t;
+            if remaining <= 4.0 * f64::EPSILON * t.abs().max(1e-3) {
+                return Ok(Stop::Reached { t });
+            }
+            let proposal = self.state.h.clamp(self.settings.h_min, self.settings.h_max);
+            // land when within round-off of the end time (no sliver steps)
+            let (h, landing) = if proposal >= remaining * (1.0 - 1e-9) {
+                (remaining, true)
+            } else if proposal > 0.5 * remaining {
+                (0.5 * remaining, false)
+            } else {
+                (proposal, false)
+            };
+            self.save_base();
+            let outcome = self.attempt(p, h);
+            let err = match outcome {
+                Ok(()) if self.settings.error_control => error_norm(
+                    &self.state,
+                    &self.ws,
+                    &self.settings,
+                    &Coefficients::new(self.settings.rho_inf),
+                    h,
+                ),
+                Ok(()) => 0.0,
+                Err(StepFail::Singular(column)) => {
+                    self.restore_base();
+                    return Err(MbdError::Singular { t, column });
+                }
+                Err(StepFail::NoConvergence { .. }) => f64::INFINITY,
+            };
+            if err > 1.0 {
+                self.restore_base();
+                self.state.stats.rejected_steps += 1;
+                let fac = if err.is_finite() {
+                    (0.9 * err.powf(-1.0 / 3.0)).clamp(0.2, 0.9)
+                } else {
+                    0.25
+                };
+                self.state.h = h * fac;
+                if self.state.h < self.settings.h_min {
+                    return Err(MbdError::StepSizeTooSmall {
+                        t,
+                        h: self.state.h,
+                        rejected: self.state.stats.rejected_steps,
+                    });
+                }
+                continue;
+            }
+            if self.settings.error_control {
+                let mut fac = (0.9 * err.max(1e-10).powf(-1.0 / 3.0)).clamp(0.2, 2.0);
+                if (1.0..1.2).contains(&fac) {
+                    fac = 1.0; // hysteresis: small increases are not worth a step-size change
+                }
+                let hn = (h * fac).min(self.settings.h_max);
+                self.state.h = if landing {
+                    hn.max(proposal.min(self.settings.h_max))
+                } else {
+                    hn
+                };
+            }
+            if landing {
+                self.state.t = t_end;
+            }
+            // events
+            let ne = self.ws.g_new.len();
+            if ne > 0 {
+                let st = &self.state;
+                p.events(
+                    st.t,
+                    &st.q,
+                    &st.v,
+                    &st.lambda,
+                    &st.topology,
+                    &mut self.ws.g_new,
+                );
+                let mut any = false;
+                for i in 0..ne {
+                    let old = self.state.event_sign[i];
+                    let trig = p
+                        .event_direction(i)
+                        .triggers(old, sgn(self.ws.g_new[i], old));
+                    self.ws.triggered[i] = trig;
+                    any |= trig;
+                }
+                if any {
+                    return self.handle_events(p, h);
+                }
+                for i in 0..ne {
+                    self.state.event_sign[i] = sgn(self.ws.g_new[i], self.state.event_sign[i]);
+                }
+            }
+            self.accept(h);
+        }
+    }
+
+    fn accept(&mut self, h: f64) {
+        self.state.h_last = h;
+        self.state.v_prev.copy_from_slice(&self.ws.base.v);
+        let s = &mut self.state.stats;
+        s.steps += 1;
+        s.max_constraint_residual = s.max_constraint_residual.max(self.ws.residual);
+    }
+
+    /// Locate the earliest triggered event in the step (0, h], cut the step there and handle it.
+    fn handle_events<P: MbsProblem>(&mut self, p: &mut P, h: f64) -> Result<Stop, MbdError> {
+        let ne = self.ws.g_new.len();
+        self.ws.g_step.copy_from_slice(&self.ws.g_new);
+        {
+            let b = &self.ws.base;
+            p.events(
+                b.t,
+                &b.q,
+                &b.v,
+                &b.lambda,
+                &self.state.topology,
+                &mut self.ws.g_base,
+            );
+        }
+        let mut best = (h, usize::MAX);
+        for i in 0..ne {
+            if self.ws.triggered[i] {
+                let tau = self.locate(p, i, h, self.ws.g_base[i], self.ws.g_step[i]);
+                if tau < best.0 || best.1 == usize::MAX {
+                    best = (tau, i);
+                }
+            }
+        }
+        let (tau, i) = best;
+        self.attempt(p, tau)
+            .map_err(|_| MbdError::StepSizeTooSmall {
+                t: self.ws.base.t,
+                h: tau,
+                rejected: self.state.stats.rejected_steps,
+            })?;
+        self.accept(tau);
+        self.state.stats.events += 1;
+        let st = &mut self.state;
+        let resp = p.handle_event(i, st.t, &st.q, &st.v, &st.lambda, &mut st.topology);
+        if resp.topology_changed || resp.impact.is_some() {
+            self.make_consistent(p, resp.impact, resp.topology_changed)?;
+        }
+        let st = &self.state;
+        p.events(
+            st.t,
+            &st.q,
+            &st.v,
+            &st.lambda,
+            &st.topology,
+            &mut self.ws.g_new,
+        );
+        for k in 0..ne {
+            let old = self.state.event_sign[k];
+            let fallback = if k == i { -old } else { old };
+            self.state.event_sign[k] = sgn(self.ws.g_new[k], fallback);
+        }
+        Ok(Stop::Event {
+            t: self.state.t,
+            index: i,
+        })
+    }
+}

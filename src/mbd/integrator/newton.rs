@@ -1,0 +1,204 @@
+//! One generalized-alpha step in the Arnold-Bruls form for the index-3 DAE (Arnold & Bruls 2007,
+//! Multibody Syst. Dyn. 18:185, Eqs. (8)-(12)):
+//!
+//! ```text
+//! q1 = q0 + h v0 + h^2 ((1/2 - beta) a~0 + beta a~1),   v1 = v0 + h ((1 - gamma) a~0 + gamma a~1),
+//! (1 - alpha_m) a~1 + alpha_m a~0 = (1 - alpha_f) a1 + alpha_f a0,
+//! M a1 - Q(t1, q1, v1) + Psi_q^T lambda1 = 0,   Psi(q1, t1) = 0,
+//! ```
+//!
+//! solved by Newton on the position correction with the scaled iteration matrix (their Eq. (18), the
+//! constraint scaling that keeps its condition number O(1) as h -> 0)
+//!
+//! ```text
+//! [ M + (gamma'/beta') C + (K + (Psi_q^T lambda)_q)/beta'   Psi_q^T ] [dq        ]     [ r / beta' ]
+//! [ Psi_q                                                   0       ] [dlambda/beta'] = -[ Psi      ]
+//! ```
+//!
+//! with beta' = (1 - alpha_m)/(beta h^2 (1 - alpha_f)), gamma' = gamma/(beta h), dv = gamma' dq,
+//! da = beta' dq. The factorized matrix is reused across iterations and steps (modified Newton).
+
+use super::settings::{Coefficients, JacobianStrategy, Settings};
+use super::state::State;
+use super::work::Work;
+use crate::mbd::problem::MbsProblem;
+
+/// Why a step attempt failed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum StepFail {
+    /// Newton did not converge; `stale` if the matrix was not rebuilt during the attempt.
+    NoConvergence { stale: bool },
+    /// The Newton matrix was singular at this column.
+    Singular(usize),
+}
+
+/// Attempt the step from the snapshot `ws.base` with size h (s) into `st`.
+pub(crate) fn try_step<P: MbsProblem>(
+    p: &mut P,
+    st: &mut State,
+    ws: &mut Work,
+    set: &Settings,
+    co: &Coefficients,
+    h: f64,
+) -> Result<(), StepFail> {
+    let (n, nc, nt) = (ws.n, ws.nc, ws.nt);
+    let Coefficients {
+        alpha_m: am,
+        alpha_f: af,
+        gamma: g,
+        beta: b,
+    } = *co;
+    let bp = (1.0 - am) / (b * h * h * (1.0 - af));
+    let gp = g / (b * h);
+    let t1 = ws.base.t + h;
+    // a~ - a ~ (alpha_m - alpha_f) h a': rescale it to the new step size so that a step-size change does
+    // not excite the parasitic acceleration mode
+    // (clamped: the factor also multiplies the parasitic part of a~ - a; none at all when alpha_m = alpha_f)
+    let scale = if st.h_last > 0.0 && am != af {
+        (h / st.h_last).clamp(0.5, 2.0)
+    } else {
+        1.0
+    };
+    for i in 0..n {
+        let a0 = ws.base.a[i];
+        let at0 = a0 + (ws.base.a_aux[i] - a0) * scale;
+        let at1 = (a0 - am * at0) / (1.0 - am);
+        st.a_aux[i] = at1;
+        st.a[i] = a0;
+        st.q[i] = ws.base.q[i] + h * ws.base.v[i] + h * h * ((0.5 - b) * at0 + b * at1);
+        st.v[i] = ws.base.v[i] + h * ((1.0 - g) * at0 + g * at1);
+    }
+    st.lambda.copy_from_slice(&ws.base.lambda);
+    st.t = t1;
+    if st.newton.valid && (h / st.newton.h).max(st.newton.h / h) > set.jacobian_h_ratio {
+        st.newton.valid = false;
+    }
+    let mut fresh = false;
+    let mut prev = f64::INFINITY;
+    let mut dq_norm = f64::INFINITY;
+    for it in 0..=set.max_newton {
+        let need = !st.newton.valid || set.jacobian == JacobianStrategy::RefreshEveryIteration;
+        p.forces(t1, &st.q, &st.v, &st.topology, &mut ws.f);
+        let lam = if need { Some(&st.lambda[..]) } else { None };
+        p.constraints(t1, &st.q, &st.v, lam, &st.topology, &mut ws.ce);
+        let res = ws.ce.scaled_residual();
+        if it > 0 && dq_norm <= set.newton_tol && res <= set.phi_tol {
+            ws.residual = res;
+            return Ok(());
+        }
+        if it == set.max_newton || !res.is_finite() {
+            break;
+        }
+        p.mass(&st.q, &mut ws.mass);
+        for i in 0..n {
+            let row = &ws.mass[i * n..(i + 1) * n];
+            let ma: f64 = row.iter().zip(&st.a).map(|(m, a)| m * a).sum();
+            ws.rhs[i] = ma - ws.f[i];
+        }
+        for r in 0..nc {
+            let l = st.lambda[r];
+            if ws.ce.active[r] && l != 0.0 {
+                let jr = &ws.ce.jac[r * n..(r + 1) * n];
+                for (x, j) in ws.rhs[..n].iter_mut().zip(jr) {
+                    *x += j * l;
+                }
+            }
+        }
+        for x in &mut ws.rhs[..n] {
+            *x *= -1.0 / bp;
+        }
+        for r in 0..nc {
+            ws.rhs[n + r] = if ws.ce.active[r] { -ws.ce.phi[r] } else { 0.0 };
+        }
+        if need {
+            p.force_jacobians(t1, &st.q, &st.v, &st.topology, &mut ws.k, &mut ws.c);
+            let (cs, ks) = (gp / bp, 1.0 / bp);
+            for i in 0..n {
+                for j in 0..n {
+                    let ij = i * n + j;
+                    ws.mat[i * nt + j] =
+                        ws.mass[ij] + cs * ws.c[ij] + ks * (ws.k[ij] + ws.ce.hess_lambda[ij]);
+                }
+            }
+            for r in 0..nc {
+                let on = ws.ce.active[r];
+                for i in 0..n {
+                    let j = if on { ws.ce.jac[r * n + i] } else { 0.0 };
+                    ws.mat[i * nt + n + r] = j;
+                    ws.mat[(n + r) * nt + i] = j;
+                }
+                for c in 0..nc {
+                    ws.mat[(n + r) * nt + n + c] = if !on && c == r { 1.0 } else { 0.0 };
+                }
+            }
+            st.newton.lu.factor(&ws.mat).map_err(StepFail::Singular)?;
+            st.newton.valid = true;
+            st.newton.h = h;
+            st.stats.jacobian_evaluations += 1;
+            fresh = true;
+        }
+        st.newton.lu.solve(&mut ws.rhs, &mut ws.tmp);
+        st.stats.newton_iterations += 1;
+        let mut s = 0.0;
+        let inv_bh2 = 1.0 / (b * h * h);
+        for i in 0..n {
+            let dq = ws.rhs[i];
+            st.q[i] += dq;
+            st.v[i] += gp * dq;
+            st.a[i] += bp * dq;
+            st.a_aux[i] += dq * inv_bh2;
+            // the correction is measured on positions and on the velocities it implies (gamma' dq):
+            // the latter is amplified by 1/h and decides convergence at small steps
+            // floors: corrections at the round-off level of q count as converged
+            let floor = 8.0 * f64::EPSILON * st.q[i].abs() / set.newton_tol;
+            let wq = (set.atol_q + set.rtol * st.q[i].abs()).max(floor);
+            let wv = ((set.atol_v + set.rtol * st.v[i].abs()) / gp).max(floor);
+            s += (dq / wq).powi(2) + (dq / wv).powi(2);
+        }
+        for r in 0..nc {
+            st.lambda[r] += bp * ws.rhs[n + r];
+        }
+        dq_norm = (s / (2 * n.max(1)) as f64).sqrt();
+        if !dq_norm.is_finite() {
+            break;
+        }
+        if it > 0 && dq_norm > set.newton_tol && dq_norm > 0.9 * prev {
+            if fresh {
+                if dq_norm > 2.0 * prev {
+                    break;
+                }
+            } else {
+                st.newton.valid = false;
+            }
+        }
+        prev = dq_norm;
+    }
+    Err(StepFail::NoConvergence { stale: !fresh })
+}
+
+/// Weighted RMS local error estimate of the positions of the step just taken from `ws.base`.
+///
+/// The generalized-alpha positions have the local error c h^3 q^(3) with
+/// c = beta + (alpha_m - alpha_f)/2 - 1/6 (Taylor expansion with a~ = a + (alpha_m - alpha_f) h a').
+/// q^(3) is taken from the second divided difference of the velocities over this and the previous
+/// step (velocities are smooth; the index-3 accelerations carry a parasitic, damped oscillation that
+/// makes an acceleration-based estimate noisy), or from (a1 - a0)/h on the first step after a restart.
+/// Weights are atol_q + rtol |q|; the step is accepted when the estimate is <= 1.
+pub(crate) fn error_norm(st: &State, ws: &Work, set: &Settings, co: &Coefficients, h: f64) -> f64 {
+    let n = ws.n;
+    let bs = &ws.base;
+    let c = (co.beta + 0.5 * (co.alpha_m - co.alpha_f) - 1.0 / 6.0).abs();
+    let hl = st.h_last;
+    let mut s = 0.0;
+    for i in 0..n {
+        let jerk = if hl > 0.0 {
+            2.0 * ((st.v[i] - bs.v[i]) / h - (bs.v[i] - st.v_prev[i]) / hl) / (h + hl)
+        } else {
+            (st.a[i] - bs.a[i]) / h
+        };
+        let eq = c * h * h * h * jerk;
+        let wq = set.atol_q + set.rtol * bs.q[i].abs().max(st.q[i].abs());
+        s += (eq / wq).powi(2);
+    }
+    (s / n.max(1) as f64).sqrt()
+}

@@ -1,0 +1,124 @@
+//! Integrator settings and the generalized-alpha coefficients (Chung & Hulbert 1993, J. Appl. Mech.
+//! 60:371; Arnold & Bruls 2007, Multibody Syst. Dyn. 18:185): alpha_m = (2 rho - 1)/(rho + 1),
+//! alpha_f = rho/(rho + 1), gamma = 1/2 + alpha_f - alpha_m, beta = (gamma + 1/2)^2 / 4.
+
+use serde::{Deserialize, Serialize};
+
+/// When the Newton matrix is rebuilt.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum JacobianStrategy {
+    /// Keep the factorized matrix across iterations and steps; rebuild only when Newton converges
+    /// slowly or fails, or the step size changed by more than a factor `jacobian_h_ratio`.
+    #[default]
+    Reuse,
+    /// Rebuild and refactor in every Newton iteration (full Newton; reference for benchmarks).
+    RefreshEveryIteration,
+}
+
+/// Integrator settings (all optional in model files; defaults in [`Settings::default`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Settings {
+    /// Spectral radius at infinity rho_inf in [0, 1] (1: no numerical damping), default 0.8.
+    pub rho_inf: f64,
+    /// Relative tolerance of the local error, default 1e-6.
+    pub rtol: f64,
+    /// Absolute tolerance on positions, m or rad, default 1e-8.
+    pub atol_q: f64,
+    /// Absolute tolerance on velocities, m/s or rad/s, default 1e-6.
+    pub atol_v: f64,
+    /// First step size, s, default 1e-5.
+    pub h_init: f64,
+    /// Smallest step size before giving up, s, default 1e-14.
+    pub h_min: f64,
+    /// Largest step size, s, default 1e-2.
+    pub h_max: f64,
+    /// Newton stops when the weighted RMS of the position correction is below this (in units of the
+    /// error tolerance), default 1e-3.
+    pub newton_tol: f64,
+    /// ... and the scaled constraint residual max |Psi_i| / scale_i is below this, default 1e-12.
+    pub phi_tol: f64,
+    /// Newton iterations per attempt, default 8.
+    pub max_newton: usize,
+    /// Event location accuracy in time, s, default 1e-10.
+    pub event_tol: f64,
+    /// Newton matrix strategy.
+    pub jacobian: JacobianStrategy,
+    /// Rebuild the reused matrix when the step size differs from the one it was built with by more
+    /// than this factor, default 3.
+    pub jacobian_h_ratio: f64,
+    /// Use the local error estimate to adapt the step (false: constant step `h_init`), default true.
+    pub error_control: bool,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self {
+            rho_inf: 0.8,
+            rtol: 1e-6,
+            atol_q: 1e-8,
+            atol_v: 1e-6,
+            h_init: 1e-5,
+            h_min: 1e-14,
+            h_max: 1e-2,
+            newton_tol: 1e-3,
+            phi_tol: 1e-12,
+            max_newton: 8,
+            event_tol: 1e-10,
+            jacobian: JacobianStrategy::Reuse,
+            jacobian_h_ratio: 3.0,
+            error_control: true,
+        }
+    }
+}
+
+/// The generalized-alpha coefficients derived from rho_inf.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Coefficients {
+    /// alpha_m.
+    pub alpha_m: f64,
+    /// alpha_f.
+    pub alpha_f: f64,
+    /// gamma.
+    pub gamma: f64,
+    /// beta.
+    pub beta: f64,
+}
+
+impl Coefficients {
+    /// Chung-Hulbert coefficients for spectral radius `rho` (clamped to [0, 1]).
+    #[must_use]
+    pub fn new(rho: f64) -> Self {
+        let rho = rho.clamp(0.0, 1.0);
+        let alpha_m = (2.0 * rho - 1.0) / (rho + 1.0);
+        let alpha_f = rho / (rho + 1.0);
+        let gamma = 0.5 + alpha_f - alpha_m;
+        let beta = 0.25 * (gamma + 0.5).powi(2);
+        Self {
+            alpha_m,
+            alpha_f,
+            gamma,
+            beta,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rho_one_is_the_trapezoidal_rule_and_rho_zero_is_asymptotically_annihilating() {
+        let c = Coefficients::new(1.0);
+        assert_eq!(
+            (c.alpha_m, c.alpha_f, c.gamma, c.beta),
+            (0.5, 0.5, 0.5, 0.25)
+        );
+        let c = Coefficients::new(0.0);
+        assert_eq!(
+            (c.alpha_m, c.alpha_f, c.gamma, c.beta),
+            (-1.0, 0.0, 1.5, 1.0)
+        );
+    }
+}

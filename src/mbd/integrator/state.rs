@@ -1,0 +1,66 @@
+//! The complete integrator state: one value that clones, compares and serializes (the FMU saves,
+//! restores and serializes it; continuing from a restored copy is bit-identical because the reused
+//! Newton factorization is part of it).
+
+use crate::mbd::lu::Lu;
+use crate::mbd::problem::Topology;
+use serde::{Deserialize, Serialize};
+
+/// Solver statistics, counted since the start.
+#[derive(Clone, Debug, PartialEq, Default, Serialize, Deserialize)]
+pub struct Stats {
+    /// Accepted steps.
+    pub steps: u64,
+    /// Rejected steps (error test or Newton failure).
+    pub rejected_steps: u64,
+    /// Newton iterations (linear solves).
+    pub newton_iterations: u64,
+    /// Newton-matrix evaluations (assembly + factorization).
+    pub jacobian_evaluations: u64,
+    /// Located and handled events.
+    pub events: u64,
+    /// Largest scaled constraint residual max |Psi_i| / scale_i at an accepted step (dimensionless).
+    pub max_constraint_residual: f64,
+}
+
+/// The reused, factorized Newton matrix and the step size it was built for.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct NewtonMatrix {
+    /// LU factors of the scaled iteration matrix.
+    pub lu: Lu,
+    /// Whether the factors may be used.
+    pub valid: bool,
+    /// Step size they were built with, s.
+    pub h: f64,
+}
+
+/// Everything the integrator carries from one step to the next.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct State {
+    /// Time t, s.
+    pub t: f64,
+    /// Positions q (m, rad).
+    pub q: Vec<f64>,
+    /// Velocities v (m/s, rad/s).
+    pub v: Vec<f64>,
+    /// Accelerations a (m/s^2, rad/s^2).
+    pub a: Vec<f64>,
+    /// Generalized-alpha auxiliary acceleration-like variables (m/s^2, rad/s^2).
+    pub a_aux: Vec<f64>,
+    /// Lagrange multipliers lambda (N or N m per row).
+    pub lambda: Vec<f64>,
+    /// Proposed next step size, s.
+    pub h: f64,
+    /// Size of the last accepted step, s (0 before the first and after a restart).
+    pub h_last: f64,
+    /// Velocities at the start of the last accepted step (error-estimate history), m/s, rad/s.
+    pub v_prev: Vec<f64>,
+    /// Active topology.
+    pub topology: Topology,
+    /// Sign (+1 / -1) of each event function at t.
+    pub event_sign: Vec<i8>,
+    /// Statistics.
+    pub stats: Stats,
+    /// Reused Newton matrix.
+    pub newton: NewtonMatrix,
+}

@@ -1,0 +1,222 @@
+//! Scalar functions of a marker pair (i on one body, j on another) with their gradient and Hessian with
+//! respect to the six local coordinates (x_i, y_i, theta_i, x_j, y_j, theta_j). Every constraint row of
+//! Eq. (6) (Psi and its Jacobian Psi_xi of Eq. (9)), every gap of Eq. (8) and every spring length is one
+//! of three kinds:
+//! - a function g(d) of the separation d = r_j - r_i (distance, projection on a fixed axis);
+//! - a projection a(theta_i) . d on an axis that turns with body i (prismatic joints, lines on bodies);
+//! - the relative angle (theta_j + alpha_j) - (theta_i + alpha_i).
+//!
+//! With r_k = x_k + A(theta_k) s_k, dd/dtheta_i = -S w_i, dd/dtheta_j = S w_j and
+//! d2d/dtheta_i2 = w_i, d2d/dtheta_j2 = -w_j (S the quarter turn, w the world offset).
+
+use super::body::{Marker, MarkerState};
+use crate::math::{Vec2, perp};
+
+/// Value, local gradient and local Hessian of a scalar function of a marker pair.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Local {
+    /// Function value (unit of the function: m or rad).
+    pub value: f64,
+    /// Gradient with respect to (x_i, y_i, theta_i, x_j, y_j, theta_j).
+    pub grad: [f64; 6],
+    /// Hessian with respect to the same coordinates (symmetric).
+    pub hess: [[f64; 6]; 6],
+}
+
+/// Global coordinate indices of the six local coordinates (`None` on the ground).
+#[must_use]
+pub fn pair_dofs(mi: &Marker, mj: &Marker) -> [Option<usize>; 6] {
+    let a = mi.dof();
+    let b = mj.dof();
+    [
+        a,
+        a.map(|k| k + 1),
+        a.map(|k| k + 2),
+        b,
+        b.map(|k| k + 1),
+        b.map(|k| k + 2),
+    ]
+}
+
+/// Jacobian of d = r_j - r_i with respect to the local coordinates: column k is dd/dq_k.
+fn jd(si: &MarkerState, sj: &MarkerState) -> [Vec2; 6] {
+    [
+        Vec2::new(-1.0, 0.0),
+        Vec2::new(0.0, -1.0),
+        -perp(si.w),
+        Vec2::new(1.0, 0.0),
+        Vec2::new(0.0, 1.0),
+        perp(sj.w),
+    ]
+}
+
+#[allow(clippy::needless_range_loop)] // a, b index three parallel local arrays
+/// g(d) with gradient `gd` = dg/dd and Hessian `hd` = d2g/dd2 (2x2, row-major).
+#[must_use]
+pub fn of_separation(
+    si: &MarkerState,
+    sj: &MarkerState,
+    value: f64,
+    gd: Vec2,
+    hd: [f64; 4],
+) -> Local {
+    let j = jd(si, sj);
+    let mut out = Local {
+        value,
+        ..Local::default()
+    };
+    for a in 0..6 {
+        out.grad[a] = gd.dot(&j[a]);
+        let hj = Vec2::new(
+            hd[0] * j[a].x + hd[1] * j[a].y,
+            hd[2] * j[a].x + hd[3] * j[a].y,
+        );
+        for b in 0..6 {
+            out.hess[b][a] = j[b].dot(&hj);
+        }
+    }
+    out.hess[2][2] += gd.dot(&si.w);
+    out.hess[5][5] -= gd.dot(&sj.w);
+    out
+}
+
+#[allow(clippy::needless_range_loop)] // k indexes the gradient, the Hessian and the Jacobian
+/// Projection g = a . d - offset on the unit axis a = (cos(phi_i + beta), sin(phi_i + beta)) of
+/// marker i (beta = 0: its x axis, beta = pi/2: its normal), turning with body i.
+#[must_use]
+pub fn body_axis_projection(si: &MarkerState, sj: &MarkerState, beta: f64, offset: f64) -> Local {
+    let a = Vec2::new((si.phi + beta).cos(), (si.phi + beta).sin());
+    let ap = perp(a);
+    let d = sj.r - si.r;
+    let j = jd(si, sj);
+    let mut out = of_separation(si, sj, a.dot(&d) - offset, a, [0.0; 4]);
+    out.grad[2] += ap.dot(&d);
+    for k in 0..6 {
+        let c = ap.dot(&j[k]);
+        out.hess[2][k] += c;
+        out.hess[k][2] += c;
+    }
+    out.hess[2][2] += -a.dot(&d);
+    out
+}
+
+/// Relative angle (theta_j + alpha_j) - (theta_i + alpha_i) - offset, rad.
+#[must_use]
+pub fn relative_angle(si: &MarkerState, sj: &MarkerState, offset: f64) -> Local {
+    let mut out = Local {
+        value: sj.phi - si.phi - offset,
+        ..Local::default()
+    };
+    out.grad[2] = -1.0;
+    out.grad[5] = 1.0;
+    out
+}
+
+/// Distance |d| - offset with its unit direction n = d/|d| (falls back to e_x at coincidence).
+#[must_use]
+pub fn distance(si: &MarkerState, sj: &MarkerState, offset: f64) -> (Local, Vec2) {
+    let d = sj.r - si.r;
+    let l = d.norm();
+    let (n, hd) = if l > 1e-300 {
+        let n = d / l;
+        (
+            n,
+            [
+                (1.0 - n.x * n.x) / l,
+                -n.x * n.y / l,
+                -n.x * n.y / l,
+                (1.0 - n.y * n.y) / l,
+            ],
+        )
+    } else {
+        (Vec2::new(1.0, 0.0), [0.0; 4])
+    };
+    (of_separation(si, sj, l - offset, n, hd), n)
+}
+
+impl Local {
+    /// Time derivative grad . v_local for local velocities (m/s, rad/s).
+    #[must_use]
+    pub fn rate(&self, vl: &[f64; 6]) -> f64 {
+        self.grad.iter().zip(vl).map(|(g, v)| g * v).sum()
+    }
+
+    /// Quadratic velocity term v^T H v.
+    #[must_use]
+    pub fn quad(&self, vl: &[f64; 6]) -> f64 {
+        let mut s = 0.0;
+        for a in 0..6 {
+            for b in 0..6 {
+                s += vl[a] * self.hess[a][b] * vl[b];
+            }
+        }
+        s
+    }
+}
+
+/// Gather local velocities from the global vector (zero on the ground).
+#[must_use]
+pub fn gather(dofs: &[Option<usize>; 6], v: &[f64]) -> [f64; 6] {
+    let mut out = [0.0; 6];
+    for (o, d) in out.iter_mut().zip(dofs) {
+        if let Some(k) = d {
+            *o = v[*k];
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Vec2;
+
+    fn markers() -> (Marker, Marker) {
+        let mi = Marker {
+            body: Some(0),
+            point: Vec2::new(0.3, -0.1),
+            angle: 0.4,
+            name: "a".into(),
+        };
+        let mj = Marker {
+            body: Some(1),
+            point: Vec2::new(-0.2, 0.25),
+            angle: -0.3,
+            name: "b".into(),
+        };
+        (mi, mj)
+    }
+
+    /// Analytic gradient and Hessian of every pair function against central differences.
+    #[test]
+    fn gradients_and_hessians_match_finite_differences() {
+        let (mi, mj) = markers();
+        let q0 = [0.1, 0.2, 0.7, 0.9, -0.4, -1.1];
+        let v = [0.0; 6];
+        type Func<'a> = &'a dyn Fn(&[f64]) -> Local;
+        let funcs: [Func; 3] = [
+            &|q| body_axis_projection(&mi.eval(q, &v), &mj.eval(q, &v), 0.5, 0.1),
+            &|q| distance(&mi.eval(q, &v), &mj.eval(q, &v), 0.0).0,
+            &|q| {
+                let (si, sj) = (mi.eval(q, &v), mj.eval(q, &v));
+                of_separation(&si, &sj, (sj.r - si.r).y, Vec2::new(0.0, 1.0), [0.0; 4])
+            },
+        ];
+        let h = 1e-6;
+        for f in funcs {
+            let l0 = f(&q0);
+            for k in 0..6 {
+                let mut qp = q0;
+                let mut qm = q0;
+                qp[k] += h;
+                qm[k] -= h;
+                let (lp, lm) = (f(&qp), f(&qm));
+                assert!(((lp.value - lm.value) / (2.0 * h) - l0.grad[k]).abs() < 1e-8);
+                for m in 0..6 {
+                    let fd = (lp.grad[m] - lm.grad[m]) / (2.0 * h);
+                    assert!((fd - l0.hess[m][k]).abs() < 1e-7, "k={k} m={m}");
+                }
+            }
+        }
+    }
+}

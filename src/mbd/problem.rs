@@ -1,0 +1,154 @@
+//! The problem trait the integrator knows: the index-3 DAE of Eq. (6) in the form
+//!
+//! ```text
+//! M(q) a - Q(t, q, v) + Psi_q(q, t)^T lambda = 0,     Psi(q, t) = 0   (active rows only)
+//! ```
+//!
+//! with the split of Eq. (7) into always-active and event-switched rows, and event functions whose sign
+//! changes (Eq. (8)) are located by the integrator. The integrator never sees bodies or joints.
+
+use serde::{Deserialize, Serialize};
+
+/// The variable part of the model: which constraint elements are active and the memory of contacts.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Topology {
+    /// Activity of each constraint element (joints, drivers, stops), in model order.
+    pub active: Vec<bool>,
+    /// Approach speed v- recorded when each compliant contact began, m/s (Hunt-Crossley damping).
+    pub impact_speed: Vec<f64>,
+}
+
+/// Constraint quantities at one configuration, written by [`MbsProblem::constraints`] into buffers the
+/// integrator allocated once (n_q coordinates, n_c rows; matrices row-major).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConstraintEval {
+    /// Psi, m or rad (evaluated on every row; `active` tells which rows are enforced).
+    pub phi: Vec<f64>,
+    /// Psi_q, n_c x n_q (every row, so that impacts can use the rows of inactive stops).
+    pub jac: Vec<f64>,
+    /// Partial time derivative Psi_t (m/s or rad/s).
+    pub phi_t: Vec<f64>,
+    /// Right-hand side of the acceleration constraints Psi_q a = gamma.
+    pub gamma: Vec<f64>,
+    /// Row activity.
+    pub active: Vec<bool>,
+    /// Row scale (m for length rows, 1 for angle rows): the scaled residual is |Psi_i| / scale_i.
+    pub scale: Vec<f64>,
+    /// d(Psi_q^T lambda)/dq, n_q x n_q, for the lambda passed in (zero when none).
+    pub hess_lambda: Vec<f64>,
+}
+
+impl ConstraintEval {
+    /// Buffers for n_q coordinates and n_c rows.
+    #[must_use]
+    pub fn new(nq: usize, nc: usize) -> Self {
+        Self {
+            phi: vec![0.0; nc],
+            jac: vec![0.0; nc * nq],
+            phi_t: vec![0.0; nc],
+            gamma: vec![0.0; nc],
+            active: vec![false; nc],
+            scale: vec![1.0; nc],
+            hess_lambda: vec![0.0; nq * nq],
+        }
+    }
+
+    /// Largest scaled residual max |Psi_i| / scale_i over active rows (dimensionless).
+    #[must_use]
+    pub fn scaled_residual(&self) -> f64 {
+        self.phi
+            .iter()
+            .zip(&self.scale)
+            .zip(&self.active)
+            .filter(|(_, a)| **a)
+            .map(|((p, s), _)| (p / s).abs())
+            .fold(0.0, f64::max)
+    }
+}
+
+/// Which sign changes of an event function trigger it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Direction {
+    /// From negative to positive.
+    Rising,
+    /// From positive to negative.
+    Falling,
+    /// Either way.
+    #[default]
+    Both,
+}
+
+impl Direction {
+    /// Whether a change from sign `old` to sign `new` (+1 / -1) triggers.
+    #[must_use]
+    pub fn triggers(self, old: i8, new: i8) -> bool {
+        old != new
+            && match self {
+                Direction::Rising => new > 0,
+                Direction::Falling => new < 0,
+                Direction::Both => true,
+            }
+    }
+}
+
+/// What the problem asks the integrator to do after handling an event.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct EventResponse {
+    /// The topology changed: re-project positions and velocities, re-solve accelerations and multipliers.
+    pub topology_changed: bool,
+    /// An impact: constraint row `.0` must get velocity `Psi_q v = .1` (m/s) in a momentum-consistent jump.
+    pub impact: Option<(usize, f64)>,
+}
+
+/// A planar multibody problem in the form of Eq. (6)-(8).
+pub trait MbsProblem {
+    /// Number of generalized coordinates n_q.
+    fn n_q(&self) -> usize;
+    /// Number of constraint rows n_c (active or not).
+    fn n_c(&self) -> usize;
+    /// Number of event functions.
+    fn n_events(&self) -> usize;
+    /// Topology at t = 0.
+    fn initial_topology(&self) -> Topology;
+    /// Initial positions and velocities (may violate the constraints; they are projected).
+    fn initial_state(&self) -> (Vec<f64>, Vec<f64>);
+    /// Mass matrix M(q), row-major n_q x n_q (overwrite), kg and kg m^2.
+    fn mass(&self, q: &[f64], m: &mut [f64]);
+    /// Applied forces Q(t, q, v) (overwrite), N and N m.
+    fn forces(&mut self, t: f64, q: &[f64], v: &[f64], topo: &Topology, f: &mut [f64]);
+    /// Tangent matrices K = -dQ/dq and C = -dQ/dv (overwrite), row-major n_q x n_q.
+    fn force_jacobians(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        topo: &Topology,
+        k: &mut [f64],
+        c: &mut [f64],
+    );
+    /// Constraint quantities at (t, q, v); `hess_lambda` is filled for `lambda` when given.
+    fn constraints(
+        &self,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        lambda: Option<&[f64]>,
+        topo: &Topology,
+        out: &mut ConstraintEval,
+    );
+    /// Event function values (overwrite), continuous in time along a solution.
+    fn events(&self, t: f64, q: &[f64], v: &[f64], lambda: &[f64], topo: &Topology, g: &mut [f64]);
+    /// Which sign changes trigger event i.
+    fn event_direction(&self, i: usize) -> Direction;
+    /// Handle triggered event i at the located time: switch the topology, ask for an impact.
+    fn handle_event(
+        &mut self,
+        i: usize,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        lambda: &[f64],
+        topo: &mut Topology,
+    ) -> EventResponse;
+}

@@ -1,0 +1,76 @@
+//! Impact of a falling body on a stop (issue 4). Free fall from rest through h = 1 m under g = 9.81
+//! m/s^2 meets the stop at t1 = sqrt(2 h / g) with speed v1 = sqrt(2 g h) (exact for the integrator:
+//! generalized-alpha integrates constant accelerations exactly). A rigid stop rebounds with Newton's
+//! law v+ = -e v- (e = 0.8), so the next impact is at t1 + 2 e v1 / g. A compliant Hunt-Crossley
+//! contact with the Flores et al. damping (Nonlinear Dyn. 2011, 25:357) rebounds with about e v1.
+
+mod common;
+
+use flextrip::mbd::{Integrator, Stop};
+
+const H: f64 = 1.0;
+const G: f64 = 9.81;
+const E: f64 = 0.8;
+
+#[test]
+fn rigid_stop_is_hit_at_the_analytic_time_and_rebounds_with_the_restitution() {
+    let model = common::model("falling_stop");
+    let mut sys = model.build().unwrap();
+    let mut integ = Integrator::new(&mut sys, model.settings.clone()).unwrap();
+    let t1 = (2.0 * H / G).sqrt();
+    let v1 = (2.0 * G * H).sqrt();
+    let t2 = t1 + 2.0 * E * v1 / G;
+    let mut events = Vec::new();
+    while events.len() < 2 {
+        match integ.advance_to(&mut sys, 2.0).unwrap() {
+            Stop::Event { t, .. } => events.push((t, integ.state().v[1])),
+            Stop::Reached { .. } => break,
+        }
+    }
+    println!("impacts at {:?}; analytic {t1:.12} and {t2:.12} s", events);
+    assert_eq!(events.len(), 2);
+    assert!(
+        (events[0].0 - t1).abs() < 1e-9,
+        "first impact {} vs {t1}",
+        events[0].0
+    );
+    assert!(
+        (events[0].1 - E * v1).abs() < 1e-9 * v1,
+        "rebound {} vs {}",
+        events[0].1,
+        E * v1
+    );
+    assert!(
+        (events[1].0 - t2).abs() < 1e-9,
+        "second impact {} vs {t2}",
+        events[1].0
+    );
+    assert!((events[1].1 - E * E * v1).abs() < 1e-8 * v1);
+    assert!(integ.state().stats.max_constraint_residual < 1e-10);
+}
+
+#[test]
+fn compliant_contact_begins_at_the_analytic_time_and_rebounds_near_the_restitution() {
+    let model = common::model("falling_contact");
+    let mut sys = model.build().unwrap();
+    let mut integ = Integrator::new(&mut sys, model.settings.clone()).unwrap();
+    let t1 = (2.0 * H / G).sqrt();
+    let v1 = (2.0 * G * H).sqrt();
+    let mut events = Vec::new();
+    while events.len() < 2 {
+        match integ.advance_to(&mut sys, 1.0).unwrap() {
+            Stop::Event { t, .. } => events.push((t, integ.state().v[1])),
+            Stop::Reached { .. } => break,
+        }
+    }
+    let ratio = events[1].1 / v1;
+    println!(
+        "contact from {:.12} s (analytic {t1:.12}) to {:.9} s, rebound ratio {ratio:.4} (nominal {E}); {:?}",
+        events[0].0,
+        events[1].0,
+        integ.state().stats
+    );
+    assert!((events[0].0 - t1).abs() < 1e-9);
+    assert!((events[0].1 + v1).abs() < 1e-8 * v1);
+    assert!((ratio - E).abs() < 0.05 * E, "{ratio}");
+}

@@ -1,0 +1,128 @@
+//! Analytic Jacobians against central finite differences (issue 4): the force tangent matrices
+//! K = -dQ/dq and C = -dQ/dv, the constraint Jacobian Psi_q (Eq. (9)), the geometric stiffness
+//! d(Psi_q^T lambda)/dq and the acceleration right-hand side gamma of every constraint row, on the
+//! element zoo (all joint, driver, spring, load and contact types), Andrews' mechanism and the
+//! slider-crank. Tolerance: 1e-6 relative to the largest entry plus the round-off floor of the
+//! central differences (step 1e-6).
+
+mod common;
+
+use flextrip::mbd::{ConstraintEval, MbsProblem, System};
+
+fn state(sys: &System) -> (Vec<f64>, Vec<f64>) {
+    // the model's initial state, off the constraint manifold on purpose, and non-zero velocities
+    let (q, mut v) = sys.initial_state();
+    for (k, x) in v.iter_mut().enumerate() {
+        *x += 0.1 * ((k as f64) * 0.7).sin();
+    }
+    (q, v)
+}
+
+fn max_abs(x: &[f64]) -> f64 {
+    x.iter().fold(0.0, |m, y| m.max(y.abs()))
+}
+
+fn check(name: &str) {
+    let model = common::model(name);
+    let mut sys = model.build().unwrap();
+    let (n, nc) = (sys.n_q(), sys.n_c());
+    let topo = sys.initial_topology();
+    let (q, v) = state(&sys);
+    let t = 0.37;
+    let h = 1e-6;
+    // forces
+    let (mut k, mut c) = (vec![0.0; n * n], vec![0.0; n * n]);
+    sys.force_jacobians(t, &q, &v, &topo, &mut k, &mut c);
+    let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
+    let (mut k_fd, mut c_fd) = (vec![0.0; n * n], vec![0.0; n * n]);
+    for j in 0..n {
+        let (mut qp, mut qm) = (q.clone(), q.clone());
+        qp[j] += h;
+        qm[j] -= h;
+        sys.forces(t, &qp, &v, &topo, &mut fp);
+        sys.forces(t, &qm, &v, &topo, &mut fm);
+        for i in 0..n {
+            k_fd[i * n + j] = -(fp[i] - fm[i]) / (2.0 * h);
+        }
+        let (mut vp, mut vm) = (v.clone(), v.clone());
+        vp[j] += h;
+        vm[j] -= h;
+        sys.forces(t, &q, &vp, &topo, &mut fp);
+        sys.forces(t, &q, &vm, &topo, &mut fm);
+        for i in 0..n {
+            c_fd[i * n + j] = -(fp[i] - fm[i]) / (2.0 * h);
+        }
+    }
+    let dk: Vec<f64> = k.iter().zip(&k_fd).map(|(a, b)| a - b).collect();
+    let dc: Vec<f64> = c.iter().zip(&c_fd).map(|(a, b)| a - b).collect();
+    println!(
+        "{name}: |K - K_fd| = {:.2e} of {:.2e}, |C - C_fd| = {:.2e} of {:.2e}",
+        max_abs(&dk),
+        max_abs(&k),
+        max_abs(&dc),
+        max_abs(&c)
+    );
+    // round-off floor of the central differences: 10 eps max|Q| / h
+    sys.forces(t, &q, &v, &topo, &mut fp);
+    let floor = 10.0 * f64::EPSILON * max_abs(&fp) / h;
+    assert!(max_abs(&dk) <= 1e-6 * max_abs(&k) + floor, "{name}: K");
+    assert!(max_abs(&dc) <= 1e-6 * max_abs(&c) + floor, "{name}: C");
+    // constraints
+    let lambda: Vec<f64> = (0..nc).map(|r| 1.0 + 0.3 * r as f64).collect();
+    let mut ce = ConstraintEval::new(n, nc);
+    sys.constraints(t, &q, &v, Some(&lambda), &topo, &mut ce);
+    let (mut cp, mut cm) = (ConstraintEval::new(n, nc), ConstraintEval::new(n, nc));
+    let (mut jerr, mut herr, mut hmax) = (0.0f64, 0.0f64, 0.0f64);
+    for j in 0..n {
+        let (mut qp, mut qm) = (q.clone(), q.clone());
+        qp[j] += h;
+        qm[j] -= h;
+        sys.constraints(t, &qp, &v, None, &topo, &mut cp);
+        sys.constraints(t, &qm, &v, None, &topo, &mut cm);
+        for r in 0..nc {
+            jerr = jerr.max(((cp.phi[r] - cm.phi[r]) / (2.0 * h) - ce.jac[r * n + j]).abs());
+        }
+        for i in 0..n {
+            let gp: f64 = (0..nc).map(|r| cp.jac[r * n + i] * lambda[r]).sum();
+            let gm: f64 = (0..nc).map(|r| cm.jac[r * n + i] * lambda[r]).sum();
+            herr = herr.max(((gp - gm) / (2.0 * h) - ce.hess_lambda[i * n + j]).abs());
+            hmax = hmax.max(ce.hess_lambda[i * n + j].abs());
+        }
+    }
+    // gamma: along q(s) = q + v s + a s^2/2, t(s) = t + s: d2 Psi/ds2 = Psi_q a - gamma
+    let a: Vec<f64> = (0..n).map(|k| ((k as f64) * 1.3).cos()).collect();
+    let hs = 1e-5;
+    let path = |s: f64, out: &mut ConstraintEval| {
+        let qs: Vec<f64> = (0..n)
+            .map(|k| q[k] + v[k] * s + 0.5 * a[k] * s * s)
+            .collect();
+        sys.constraints(t + s, &qs, &v, None, &topo, out);
+    };
+    let mut c0 = ConstraintEval::new(n, nc);
+    path(hs, &mut cp);
+    path(-hs, &mut cm);
+    path(0.0, &mut c0);
+    let mut gerr = 0.0f64;
+    for r in 0..nc {
+        let d2 = (cp.phi[r] - 2.0 * c0.phi[r] + cm.phi[r]) / (hs * hs);
+        let ja: f64 = (0..n).map(|k| ce.jac[r * n + k] * a[k]).sum();
+        gerr = gerr.max((d2 - (ja - ce.gamma[r])).abs());
+    }
+    println!(
+        "{name}: |Psi_q - fd| = {jerr:.2e}, |(Psi_q^T l)_q - fd| = {herr:.2e} of {hmax:.2e}, |gamma - fd| = {gerr:.2e}"
+    );
+    assert!(jerr < 1e-8, "{name}: Psi_q");
+    assert!(herr <= 1e-6 * hmax.max(1.0), "{name}: hess");
+    assert!(gerr < 1e-5 * max_abs(&ce.gamma).max(1.0), "{name}: gamma");
+}
+
+#[test]
+fn analytic_jacobians_match_finite_differences_on_the_element_zoo() {
+    check("jacobian_zoo");
+}
+
+#[test]
+fn analytic_jacobians_match_finite_differences_on_andrews_and_the_slider_crank() {
+    check("andrews");
+    check("slider_crank");
+}
