@@ -42,7 +42,6 @@ fn andrews_initial_accelerations_match_the_test_set() {
 }
 
 #[test]
-#[ignore = "work in progress: step size collapses at t = 4.6 ms"]
 fn andrews_angles_at_30_ms_agree_with_the_test_set_to_1e_5() {
     let model = common::model("andrews");
     let mut sys = model.build().unwrap();

@@ -75,7 +75,7 @@ fn pendulum_period_matches_the_elliptic_integral() {
 }
 
 #[test]
-#[ignore = "fails: with rho_inf = 1 the index-3 accelerations drift until Newton fails (issue 4 report)"]
+#[ignore = "not met: with rho_inf = 1 the undamped index-3 accelerations grow until Newton fails (issue 4 report)"]
 fn pendulum_energy_drift_over_100_periods_is_below_1e_6_with_rho_inf_1() {
     // constant step T/4000 landing exactly on the output times (every 100 steps), no events: with
     // rho_inf = 1 the index-3 accelerations are undamped and any step-size change excites them
@@ -85,9 +85,10 @@ fn pendulum_energy_drift_over_100_periods_is_below_1e_6_with_rho_inf_1() {
         error_control: false,
         h_init: h,
         h_max: h,
-        rtol: 1e-8,
-        atol_q: 1e-10,
-        atol_v: 1e-8,
+        rtol: 1e-9,
+        atol_q: 1e-11,
+        atol_v: 1e-5,
+        max_newton: 20,
         ..Settings::default()
     };
     let (_, drift, st) = run(settings, 100.0, false);
