@@ -28,30 +28,40 @@ fn run_to(sys: &mut System, integ: &mut Integrator, t: f64) {
 
 fn andrews(c: &mut Criterion) {
     let model = load("andrews");
-    for (label, rtol, jac) in [
-        ("andrews_3ms_rtol1e-6_reuse", 1e-6, JacobianStrategy::Reuse),
+    // loose: rtol 1e-6; tight: the settings of tests/models/andrews.toml (rtol 1e-9, the accuracy of
+    // tests/mbd_andrews.rs)
+    let loose = Settings {
+        rtol: 1e-6,
+        atol_q: 1e-8,
+        atol_v: 1e-5,
+        ..model.settings.clone()
+    };
+    let tight = model.settings.clone();
+    for (label, base, jac) in [
         (
-            "andrews_3ms_rtol1e-6_refresh",
-            1e-6,
-            JacobianStrategy::RefreshEveryIteration,
-        ),
-        (
-            "andrews_3ms_rtol1e-10_reuse",
-            1e-10,
+            "andrews_3ms_rtol1e-6_reuse",
+            &loose,
             JacobianStrategy::Reuse,
         ),
         (
-            "andrews_3ms_rtol1e-10_refresh",
-            1e-10,
+            "andrews_3ms_rtol1e-6_refresh",
+            &loose,
+            JacobianStrategy::RefreshEveryIteration,
+        ),
+        (
+            "andrews_3ms_rtol1e-9_reuse",
+            &tight,
+            JacobianStrategy::Reuse,
+        ),
+        (
+            "andrews_3ms_rtol1e-9_refresh",
+            &tight,
             JacobianStrategy::RefreshEveryIteration,
         ),
     ] {
         let settings = Settings {
-            rtol,
-            atol_q: rtol * 1e-2,
-            atol_v: rtol * 10.0,
             jacobian: jac,
-            ..model.settings.clone()
+            ..base.clone()
         };
         c.bench_function(label, |b| {
             b.iter_batched(

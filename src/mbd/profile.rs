@@ -14,7 +14,7 @@ pub enum Profile {
         /// The constant value.
         value: f64,
     },
-    /// f = sum_k coeffs[k] t^k (e.g. `[theta0, omega]` for a crank at constant speed omega, rad/s).
+    /// f = sum_k `coeffs[k]` t^k (e.g. `[theta0, omega]` for a crank at constant speed omega, rad/s).
     Polynomial {
         /// Coefficients c_0, c_1, ... (unit of f per s^k).
         coeffs: Vec<f64>,
@@ -40,7 +40,7 @@ pub enum Profile {
         #[serde(default)]
         offset: f64,
     },
-    /// Piecewise-linear table through (t[k], value[k]); constant beyond the ends.
+    /// Piecewise-linear table through (`t[k]`, `value[k]`); constant beyond the ends.
     Table {
         /// Strictly increasing sample times, s.
         t: Vec<f64>,

@@ -15,7 +15,7 @@ use crate::math::Vec2;
 pub enum Condition {
     /// The event function t - time (s).
     Time(f64),
-    /// Generalized coordinate q[dof] - level (m or rad).
+    /// Generalized coordinate `q[dof]` - level (m or rad).
     Coordinate {
         /// Coordinate index.
         dof: usize,
