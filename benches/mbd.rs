@@ -77,24 +77,26 @@ fn andrews(c: &mut Criterion) {
 }
 
 fn communication_step(c: &mut Criterion) {
-    let model = load("slider_crank");
-    let settings = Settings {
-        rtol: 1e-6,
-        atol_q: 1e-8,
-        atol_v: 1e-6,
-        h_max: 1e-3,
-        ..model.settings.clone()
-    };
-    let (mut sys, mut integ) = setup(&model, settings);
-    run_to(&mut sys, &mut integ, 1e-3);
-    let mut t = integ.state().t;
-    c.bench_function("slider_crank_do_step_10us", |b| {
-        b.iter(|| {
-            t += 1e-5;
-            run_to(&mut sys, &mut integ, t);
-            black_box(integ.state().q[0])
-        })
-    });
+    for name in ["slider_crank", "andrews"] {
+        let model = load(name);
+        let settings = Settings {
+            rtol: 1e-6,
+            atol_q: 1e-8,
+            atol_v: 1e-5,
+            h_max: 1e-3,
+            ..model.settings.clone()
+        };
+        let (mut sys, mut integ) = setup(&model, settings);
+        run_to(&mut sys, &mut integ, 1e-3);
+        let mut t = integ.state().t;
+        c.bench_function(&format!("{name}_do_step_10us"), |b| {
+            b.iter(|| {
+                t += 1e-5;
+                run_to(&mut sys, &mut integ, t);
+                black_box(integ.state().q[0])
+            })
+        });
+    }
 }
 
 criterion_group! {
