@@ -75,11 +75,12 @@ fn pendulum_period_matches_the_elliptic_integral() {
 }
 
 #[test]
-#[ignore = "not met: with rho_inf = 1 the undamped index-3 accelerations grow until Newton fails (issue 4 report)"]
 fn pendulum_energy_drift_over_100_periods_is_below_1e_6_with_rho_inf_1() {
-    // constant step T/4000 landing exactly on the output times (every 100 steps), no events: with
-    // rho_inf = 1 the index-3 accelerations are undamped and any step-size change excites them
-    let h = exact_period() / 4000.0;
+    // constant step T/8000 landing exactly on the output times (every 200 steps), no events. With
+    // rho_inf = 1 the index-3 accelerations and multipliers are undamped (the trapezoidal rule is
+    // weakly unstable on index-3 constraints, Cardona & Geradin 1989): without the velocity projection
+    // after each step they grow until Newton fails (t = 5..8 s here); with it the run is stable.
+    let h = exact_period() / 8000.0;
     let settings = Settings {
         rho_inf: 1.0,
         error_control: false,
@@ -89,6 +90,8 @@ fn pendulum_energy_drift_over_100_periods_is_below_1e_6_with_rho_inf_1() {
         atol_q: 1e-11,
         atol_v: 1e-5,
         max_newton: 20,
+        newton_tol: 1e-6,
+        project_velocities: true,
         ..Settings::default()
     };
     let (_, drift, st) = run(settings, 100.0, false);

@@ -343,6 +343,9 @@ impl Integrator {
                 }
             }
             self.accept(h);
+            if self.settings.project_velocities {
+                consistent::project_velocities(p, &mut self.state, &mut self.ws, None)?;
+            }
         }
     }
 

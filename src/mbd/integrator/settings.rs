@@ -50,6 +50,9 @@ pub struct Settings {
     pub jacobian_h_ratio: f64,
     /// Use the local error estimate to adapt the step (false: constant step `h_init`), default true.
     pub error_control: bool,
+    /// After every accepted step, project the velocities onto the velocity constraints
+    /// Psi_q v + Psi_t = 0 (mass-weighted; one extra factorization per step), default false.
+    pub project_velocities: bool,
 }
 
 impl Default for Settings {
@@ -69,6 +72,7 @@ impl Default for Settings {
             jacobian: JacobianStrategy::Reuse,
             jacobian_h_ratio: 3.0,
             error_control: true,
+            project_velocities: false,
         }
     }
 }
