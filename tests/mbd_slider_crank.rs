@@ -38,7 +38,7 @@ fn slider_crank_follows_closed_form_kinematics_over_one_revolution() {
     let stats = &integ.state().stats;
     println!(
         "max |x - x_exact| = {ex:.2e} m, max |v - v_exact| = {ev:.2e} m/s (r omega = {:.3} m/s), max |phi - phi_exact| = {ephi:.2e} rad; {stats:?}",
-        r * w * 1.25
+        r * w
     );
     assert!(ex < 1e-10);
     assert!(ephi < 1e-9);

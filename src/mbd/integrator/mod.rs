@@ -76,6 +76,7 @@ impl Integrator {
             h: settings.h_init,
             h_last: 0.0,
             v_prev: vec![0.0; n],
+            a_prev: vec![0.0; n],
             topology: p.initial_topology(),
             event_sign: vec![1; ne],
             stats: Stats::default(),
@@ -118,6 +119,7 @@ impl Integrator {
             && s.a.len() == self.ws.n
             && s.a_aux.len() == self.ws.n
             && s.v_prev.len() == self.ws.n
+            && s.a_prev.len() == self.ws.n
             && s.lambda.len() == self.ws.nc
             && s.event_sign.len() == self.ws.g_new.len()
             && s.newton.lu.n == self.ws.nt;
@@ -352,6 +354,7 @@ impl Integrator {
     fn accept(&mut self, h: f64) {
         self.state.h_last = h;
         self.state.v_prev.copy_from_slice(&self.ws.base.v);
+        self.state.a_prev.copy_from_slice(&self.ws.base.a);
         let s = &mut self.state.stats;
         s.steps += 1;
         s.max_constraint_residual = s.max_constraint_residual.max(self.ws.residual);

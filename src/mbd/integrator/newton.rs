@@ -59,12 +59,15 @@ pub(crate) fn try_step<P: MbsProblem>(
     } else {
         1.0
     };
+    // predictor: accelerations extrapolated linearly from the last step (constant after a restart)
+    let r = if st.h_last > 0.0 { h / st.h_last } else { 0.0 };
     for i in 0..n {
         let a0 = ws.base.a[i];
         let at0 = a0 + (ws.base.a_aux[i] - a0) * scale;
-        let at1 = (a0 - am * at0) / (1.0 - am);
+        let a1 = a0 + r * (a0 - st.a_prev[i]);
+        let at1 = ((1.0 - af) * a1 + af * a0 - am * at0) / (1.0 - am);
         st.a_aux[i] = at1;
-        st.a[i] = a0;
+        st.a[i] = a1;
         st.q[i] = ws.base.q[i] + h * ws.base.v[i] + h * h * ((0.5 - b) * at0 + b * at1);
         st.v[i] = ws.base.v[i] + h * ((1.0 - g) * at0 + g * at1);
     }
@@ -162,7 +165,7 @@ pub(crate) fn try_step<P: MbsProblem>(
         if !dq_norm.is_finite() {
             break;
         }
-        if it > 0 && dq_norm > set.newton_tol && dq_norm > 0.9 * prev {
+        if it > 0 && dq_norm > 10.0 * set.newton_tol && dq_norm > 0.9 * prev {
             if fresh {
                 if dq_norm > 2.0 * prev {
                     break;

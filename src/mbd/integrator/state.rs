@@ -55,6 +55,8 @@ pub struct State {
     pub h_last: f64,
     /// Velocities at the start of the last accepted step (error-estimate history), m/s, rad/s.
     pub v_prev: Vec<f64>,
+    /// Accelerations at the start of the last accepted step (predictor history), m/s^2, rad/s^2.
+    pub a_prev: Vec<f64>,
     /// Active topology.
     pub topology: Topology,
     /// Sign (+1 / -1) of each event function at t.
