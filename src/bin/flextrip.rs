@@ -5,6 +5,7 @@
 //! flextrip describe [--xml]                    print the variable table (or modelDescription.xml)
 //! flextrip modes MODEL                         Craig-Bampton frequencies of each flexible body beside
 //!                                              the full-FE ones
+//! flextrip simulate MODEL --t-end T --out CSV  run a multibody model file standalone
 //! ```
 
 use flextrip::breaker::variables::{VARIABLES, Value};
@@ -16,7 +17,8 @@ use std::process::ExitCode;
 const USAGE: &str = "usage:
   flextrip package [--lib target/release/libflextrip.so] [--out fmu/FlexTrip.fmu]
   flextrip describe [--xml]
-  flextrip modes MODEL";
+  flextrip modes MODEL
+  flextrip simulate MODEL.toml --t-end SECONDS --out FILE.csv";
 
 fn option(args: &[String], name: &str, default: &str) -> Result<PathBuf, String> {
     match args.iter().position(|a| a == name) {
@@ -91,12 +93,41 @@ fn modes(args: &[String]) -> Result<(), String> {
     }
 }
 
+fn simulate(args: &[String]) -> Result<(), String> {
+    let mut model = None;
+    let mut t_end = None;
+    let mut out = None;
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--t-end" => {
+                let v = it.next().ok_or("--t-end needs a value")?;
+                t_end = Some(
+                    v.parse::<f64>()
+                        .map_err(|_| format!("--t-end: `{v}` is not a number"))?,
+                );
+            }
+            "--out" => out = Some(it.next().ok_or("--out needs a file name")?.clone()),
+            s if s.starts_with("--") => return Err(format!("unknown option `{s}`")),
+            s if model.is_none() => model = Some(s.to_string()),
+            s => return Err(format!("unexpected argument `{s}`")),
+        }
+    }
+    let model = model.ok_or("missing MODEL")?;
+    let t_end = t_end.ok_or("missing --t-end")?;
+    let out = out.ok_or("missing --out")?;
+    flextrip::mbd::run_model_file(&model, t_end, &out)
+        .map(|_| ())
+        .map_err(|e| e.to_string())
+}
+
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("package") => package(&args[1..]),
         Some("describe") => describe(&args[1..]),
         Some("modes") => modes(&args[1..]),
+        Some("simulate") => simulate(&args[1..]).map_err(|e| format!("simulate: {e}")),
         Some("-h" | "--help") => {
             println!("{USAGE}");
             Ok(())

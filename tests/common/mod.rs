@@ -1,7 +1,9 @@
-//! Shared fixtures of the flexible-body tests: a slender steel strip and the analytic beam formulas.
+//! Shared fixtures of the integration tests: a slender steel strip and the analytic beam formulas
+//! (flexible bodies), and model-file loading (multibody engine).
 #![allow(dead_code)]
 
 use flextrip::flex::{BeamModel, CraigBampton, ModeSelection, Section, dofs_of_nodes};
+use flextrip::mbd::model_file::ModelFile;
 
 /// Beam length, m.
 pub const L: f64 = 1.0;
@@ -44,4 +46,10 @@ pub fn free_free_cb(modes: usize) -> (BeamModel, CraigBampton) {
     )
     .unwrap();
     (fe, cb)
+}
+
+/// Load `tests/models/NAME.toml`.
+pub fn model(name: &str) -> ModelFile {
+    let path = format!("{}/tests/models/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    ModelFile::load(&path).unwrap_or_else(|e| panic!("{e}"))
 }
