@@ -7,8 +7,7 @@
 //! ([`super::joint::ConstraintKind::Stop`]) switched by events; their data live here too.
 
 use super::body::Marker;
-use super::force::{scatter, scatter_hess, scatter_outer};
-use super::pair::{self, Local};
+use super::pair::{self, Local, PairMap};
 use crate::math::{Vec2, cross, perp};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::FRAC_PI_2;
@@ -180,18 +179,18 @@ impl Contact {
             return;
         }
         let (a, b) = (&markers[self.mi], &markers[self.mj]);
-        let dofs = pair::pair_dofs(a, b);
-        let vl = pair::gather(&dofs, v);
+        let si = a.eval(q, v);
+        let sj = b.eval(q, v);
+        let pm = PairMap::new(a, si, b, sj);
+        let vl = pm.velocity();
         let delta = -cs.gap.value;
         let delta_dot = -cs.gap.rate(&vl);
         let (fnrm, dfd, dfdd) = self.normal_force(delta, delta_dot, impact_speed);
         if fnrm == 0.0 {
             return;
         }
-        scatter(&dofs, &cs.gap.grad, fnrm, f);
+        pm.scatter(&cs.gap.grad, fnrm, f);
         // friction at the contact point p = r_j: on body j +F_t t, on body i -F_t t at p
-        let si = a.eval(q, v);
-        let sj = b.eval(q, v);
         let p = sj.r;
         let arm_i = p - (si.r - si.w);
         let vp_i = si.rdot - perp(si.w) * si.omega + perp(arm_i) * si.omega;
@@ -207,16 +206,16 @@ impl Contact {
                 cross(sj.w, cs.t),
             ];
             let th = (vt / self.friction_speed).tanh();
-            scatter(&dofs, &gt, -self.friction * fnrm * th, f);
+            pm.scatter(&gt, -self.friction * fnrm * th, f);
         }
         if let Some((n, km, cm)) = jac {
-            scatter_outer(&dofs, &cs.gap.grad, &cs.gap.grad, dfd, n, km);
-            scatter_hess(&dofs, &cs.gap.hess, -fnrm, n, km);
-            scatter_outer(&dofs, &cs.gap.grad, &cs.gap.grad, dfdd, n, cm);
+            pm.scatter_outer(&cs.gap.grad, &cs.gap.grad, dfd, n, km);
+            pm.scatter_hess(&cs.gap.hess, -fnrm, n, km);
+            pm.scatter_outer(&cs.gap.grad, &cs.gap.grad, dfdd, n, cm);
             if self.friction > 0.0 {
                 let th = (vt / self.friction_speed).tanh();
                 let s = self.friction * fnrm * (1.0 - th * th) / self.friction_speed;
-                scatter_outer(&dofs, &gt, &gt, s, n, cm);
+                pm.scatter_outer(&gt, &gt, s, n, cm);
             }
         }
     }

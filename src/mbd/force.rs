@@ -4,14 +4,17 @@
 //! [`ForceCallback`] trait through which electromagnetic, electrodynamic and thermal loads enter.
 
 use super::body::Marker;
-use super::pair::{self, Local};
+use super::pair::{self, Local, PairMap};
 use super::profile::Profile;
 use crate::math::{Vec2, cross, perp};
 
 /// User-supplied generalized forces, e.g. the breaker's magnetic, electrodynamic and bimetal loads.
 ///
-/// Coordinates are those of the system: body k owns q[3k..3k+3] = (x, y, theta) (see
-/// [`super::System::body_dof`]); forces are N on x, y and N m on theta.
+/// Coordinates are those of the system: body k owns q[d..d+3] = (x, y, theta) with
+/// d = [`super::System::body_dof`]`(k)`, followed on a flexible body by its modal coordinates
+/// q_1..q_k; forces are N on x, y, N m on theta and modal forces on q (a distributed load on a
+/// flexible body: [`crate::flex::ProjectedLoad::add_generalized_force`] on the body's slice
+/// `f[d..d + 3 + k]`).
 pub trait ForceCallback {
     /// Add the generalized forces Q(t, q, v) into `f` (N, N m).
     fn add_forces(&mut self, t: f64, q: &[f64], v: &[f64], f: &mut [f64]);
@@ -84,46 +87,6 @@ pub enum ForceElement {
     },
 }
 
-/// Add local vector `g * s` into the global vector.
-pub fn scatter(dofs: &[Option<usize>; 6], g: &[f64; 6], s: f64, f: &mut [f64]) {
-    for (d, x) in dofs.iter().zip(g) {
-        if let Some(k) = d {
-            f[*k] += s * x;
-        }
-    }
-}
-
-/// Add s * a b^T (local outer product) into the global row-major n x n matrix.
-pub fn scatter_outer(
-    dofs: &[Option<usize>; 6],
-    a: &[f64; 6],
-    b: &[f64; 6],
-    s: f64,
-    n: usize,
-    m: &mut [f64],
-) {
-    for (r, ar) in dofs.iter().zip(a) {
-        let Some(r) = r else { continue };
-        for (c, bc) in dofs.iter().zip(b) {
-            if let Some(c) = c {
-                m[r * n + c] += s * ar * bc;
-            }
-        }
-    }
-}
-
-/// Add s * H (local 6x6) into the global row-major n x n matrix.
-pub fn scatter_hess(dofs: &[Option<usize>; 6], h: &[[f64; 6]; 6], s: f64, n: usize, m: &mut [f64]) {
-    for (a, r) in dofs.iter().enumerate() {
-        let Some(r) = r else { continue };
-        for (b, c) in dofs.iter().enumerate() {
-            if let Some(c) = c {
-                m[r * n + c] += s * h[a][b];
-            }
-        }
-    }
-}
-
 /// H v for a local Hessian.
 fn hv(l: &Local, v: &[f64; 6]) -> [f64; 6] {
     let mut o = [0.0; 6];
@@ -135,9 +98,12 @@ fn hv(l: &Local, v: &[f64; 6]) -> [f64; 6] {
 
 impl ForceElement {
     /// Add Q into `f`; when `jac` is given, add K = -dQ/dq and C = -dQ/dv (row-major n x n).
+    /// `body_dofs[k]` is the first coordinate of body k ([`super::System::body_dofs`]).
+    #[allow(clippy::too_many_arguments)]
     pub fn add(
         &self,
         markers: &[Marker],
+        body_dofs: &[usize],
         t: f64,
         q: &[f64],
         v: &[f64],
@@ -168,20 +134,20 @@ impl ForceElement {
                 } else {
                     pair::relative_angle(&si, &sj, *free_length)
                 };
-                let dofs = pair::pair_dofs(a, b);
-                let vl = pair::gather(&dofs, v);
+                let pm = PairMap::new(a, si, b, sj);
+                let vl = pm.velocity();
                 let rate = l.rate(&vl);
                 let tension = k * l.value + c * rate + preload;
-                scatter(&dofs, &l.grad, -tension, f);
+                pm.scatter(&l.grad, -tension, f);
                 if let Some((n, km, cm)) = jac {
                     let hvl = hv(&l, &vl);
                     let mut dt = [0.0; 6];
                     for i in 0..6 {
                         dt[i] = k * l.grad[i] + c * hvl[i];
                     }
-                    scatter_outer(&dofs, &l.grad, &dt, 1.0, n, km);
-                    scatter_hess(&dofs, &l.hess, tension, n, km);
-                    scatter_outer(&dofs, &l.grad, &l.grad, *c, n, cm);
+                    pm.scatter_outer(&l.grad, &dt, 1.0, n, km);
+                    pm.scatter_hess(&l.hess, tension, n, km);
+                    pm.scatter_outer(&l.grad, &l.grad, *c, n, cm);
                 }
             }
             ForceElement::PointForce {
@@ -199,9 +165,7 @@ impl ForceElement {
                 } else {
                     direction * mag
                 };
-                f[k0] += fw.x;
-                f[k0 + 1] += fw.y;
-                f[k0 + 2] += cross(s.w, fw);
+                PairMap::new(m, s, m, s).scatter_side(0, [fw.x, fw.y, cross(s.w, fw)], 1.0, f);
                 if let Some((n, km, _)) = jac {
                     if *body_frame {
                         let dp = perp(fw);
@@ -213,7 +177,7 @@ impl ForceElement {
                 }
             }
             ForceElement::Torque { body, profile } => {
-                f[3 * body + 2] += profile.eval(t).0;
+                f[body_dofs[*body] + 2] += profile.eval(t).0;
             }
         }
     }

@@ -36,7 +36,22 @@
 //! coord = "theta"
 //! ```
 //!
-//! Flexible bodies (`[[flex_bodies]]`) will join when the flexible-bodies library is merged.
+//!
+//! Flexible bodies are `[[flex_bodies]]` tables: a [`crate::flex::FlexBodySpec`] plus the placement
+//! and options of [`FlexBodyEntry`]; their markers name FE nodes and follow the deformation:
+//!
+//! ```toml
+//! [[flex_bodies]]
+//! name = "rod"
+//! nodes = [[0.0, 0.0], [0.3, 0.0]]      # body frame, m (frame origin = initial position)
+//! subdivide = 8
+//! sections = [{ E = 2.0e11, rho = 7870.0, A = 2.827e-5, I = 6.362e-11 }]
+//! boundary_nodes = [0, 1]
+//! modes = 4
+//! position = [0.15, 0.0]                # m, initial frame origin; angle, velocity, omega as bodies
+//! geometric_stiffening = true           # default true
+//! markers = { A = 0, B = { node = 8, angle = 0.0 } }  # FE node index (vertex v = node v*subdivide)
+//! ```
 
 use super::body::RigidBody;
 use super::contact::{Contact, DampingModel, Surface};
@@ -47,6 +62,7 @@ use super::joint::{Constraint, ConstraintKind};
 use super::problem::Direction;
 use super::profile::Profile;
 use super::system::{Condition, Switch, System};
+use crate::flex::FlexBodySpec;
 use crate::math::Vec2;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -109,6 +125,55 @@ pub struct BodySpec {
     /// Named markers, body frame (m, rad).
     #[serde(default)]
     pub markers: BTreeMap<String, MarkerSpec>,
+}
+
+/// A marker on a flexible body: an FE node index, or `{ node = n, angle = alpha }`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum FlexMarkerSpec {
+    /// FE node index.
+    Node(usize),
+    /// FE node index with an axis angle, rad.
+    Full {
+        /// FE node index.
+        node: usize,
+        /// Axis angle relative to the body frame, rad.
+        #[serde(default)]
+        angle: f64,
+    },
+}
+
+fn yes_geo() -> bool {
+    true
+}
+
+/// A flexible body of a model file: the flexible-body description plus placement and options.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FlexBodyEntry {
+    /// Geometry, sections and reduction (see `flex::FlexBodySpec`).
+    #[serde(flatten)]
+    pub spec: FlexBodySpec,
+    /// Initial frame origin, m.
+    #[serde(default)]
+    pub position: [f64; 2],
+    /// Initial frame angle, rad.
+    #[serde(default)]
+    pub angle: f64,
+    /// Initial frame-origin velocity, m/s.
+    #[serde(default)]
+    pub velocity: [f64; 2],
+    /// Initial frame angular velocity, rad/s.
+    #[serde(default)]
+    pub omega: f64,
+    /// Whether the geometric stiffness (centrifugal, preloads) is applied (default true).
+    #[serde(default = "yes_geo")]
+    pub geometric_stiffening: bool,
+    /// Constant axial forces of the `preloads` cases, N (one per case; missing ones are zero).
+    #[serde(default)]
+    pub preload_forces: Vec<f64>,
+    /// Named markers at FE nodes.
+    #[serde(default)]
+    pub markers: BTreeMap<String, FlexMarkerSpec>,
 }
 
 /// Joint types.
@@ -495,6 +560,12 @@ pub struct ModelFile {
     /// Bodies.
     #[serde(default)]
     pub bodies: Vec<BodySpec>,
+    /// Flexible bodies.
+    #[serde(default)]
+    pub flex_bodies: Vec<FlexBodyEntry>,
+    /// Directory against which superelement paths are resolved (set by [`ModelFile::load`]).
+    #[serde(skip)]
+    pub base_dir: Option<std::path::PathBuf>,
     /// Joints.
     #[serde(default)]
     pub joints: Vec<JointSpec>,
@@ -551,13 +622,17 @@ impl ModelFile {
             path: path.to_string(),
             reason: e.to_string(),
         })?;
-        Self::parse(&text).map_err(|e| match e {
+        let mut m = Self::parse(&text).map_err(|e| match e {
             MbdError::Model { field, reason } => MbdError::Model {
                 field: field.replace("<file>", path),
                 reason,
             },
             other => other,
-        })
+        })?;
+        m.base_dir = std::path::Path::new(path)
+            .parent()
+            .map(std::path::Path::to_path_buf);
+        Ok(m)
     }
 
     /// Build the system, checking names and values.
@@ -591,6 +666,39 @@ impl ModelFile {
             for (name, m) in &b.markers {
                 let (p, a) = m.parts();
                 sys.add_marker(Some(id), p, a, &format!("{}/{name}", b.name));
+            }
+        }
+        for (k, b) in self.flex_bodies.iter().enumerate() {
+            let f = |s: &str| format!("flex_bodies[{k}].{s}");
+            let name = &b.spec.name;
+            if name.is_empty() || name == "ground" || name.contains('/') {
+                return Err(err(
+                    f("name"),
+                    "must be non-empty, not `ground`, without `/`",
+                ));
+            }
+            if sys.body_index(name).is_some() {
+                return Err(err(f("name"), format!("duplicate body `{name}`")));
+            }
+            let base = self.base_dir.clone().unwrap_or_default();
+            let reduced = b
+                .spec
+                .build(&base)
+                .map_err(|e| err(f("spec"), e.to_string()))?;
+            let id = sys.add_flex_body(
+                reduced,
+                [b.position[0], b.position[1], b.angle],
+                [b.velocity[0], b.velocity[1], b.omega],
+                b.geometric_stiffening,
+                b.preload_forces.clone(),
+            );
+            for (mname, m) in &b.markers {
+                let (node, angle) = match m {
+                    FlexMarkerSpec::Node(n) => (*n, 0.0),
+                    FlexMarkerSpec::Full { node, angle } => (*node, *angle),
+                };
+                sys.add_flex_marker(id, node, angle, &format!("{name}/{mname}"))
+                    .map_err(|e| err(f(&format!("markers.{mname}")), e.to_string()))?;
             }
         }
         let marker = |sys: &System, field: String, name: &str| {

@@ -23,21 +23,6 @@ pub struct Local {
     pub hess: [[f64; 6]; 6],
 }
 
-/// Global coordinate indices of the six local coordinates (`None` on the ground).
-#[must_use]
-pub fn pair_dofs(mi: &Marker, mj: &Marker) -> [Option<usize>; 6] {
-    let a = mi.dof();
-    let b = mj.dof();
-    [
-        a,
-        a.map(|k| k + 1),
-        a.map(|k| k + 2),
-        b,
-        b.map(|k| k + 1),
-        b.map(|k| k + 2),
-    ]
-}
-
 /// Jacobian of d = r_j - r_i with respect to the local coordinates: column k is dd/dq_k.
 fn jd(si: &MarkerState, sj: &MarkerState) -> [Vec2; 6] {
     [
@@ -154,16 +139,132 @@ impl Local {
     }
 }
 
-/// Gather local velocities from the global vector (zero on the ground).
-#[must_use]
-pub fn gather(dofs: &[Option<usize>; 6], v: &[f64]) -> [f64; 6] {
-    let mut out = [0.0; 6];
-    for (o, d) in out.iter_mut().zip(dofs) {
-        if let Some(k) = d {
-            *o = v[*k];
+/// The map between the six local coordinates of a marker pair and the global coordinates.
+///
+/// A rigid body's local (x, y, theta) are its own coordinates. A marker on a flexible body is seen as
+/// a rigid point frozen at its current offset and axis; its local velocity is
+/// (r_dot - S w phi_dot, phi_dot) and the body's columns are (x, y, theta) plus one column per mode
+/// ([`Marker::modal_column`]), so gradients and rates are exact. In Hessians the second derivatives
+/// of the node kinematics with respect to the modal coordinates are neglected (Newton matrix only);
+/// the acceleration right-hand side gets the exact correction [`PairMap::bias_rate`].
+#[derive(Clone, Copy, Debug)]
+pub struct PairMap<'a> {
+    m: [&'a Marker; 2],
+    s: [MarkerState; 2],
+}
+
+impl<'a> PairMap<'a> {
+    /// The map for markers `mi`, `mj` evaluated at `si`, `sj`.
+    #[must_use]
+    pub fn new(mi: &'a Marker, si: MarkerState, mj: &'a Marker, sj: MarkerState) -> Self {
+        Self {
+            m: [mi, mj],
+            s: [si, sj],
         }
     }
-    out
+
+    /// Evaluates both markers at (q, v) and builds the map.
+    #[must_use]
+    pub fn at(mi: &'a Marker, mj: &'a Marker, q: &[f64], v: &[f64]) -> Self {
+        Self::new(mi, mi.eval(q, v), mj, mj.eval(q, v))
+    }
+
+    /// Global columns of side `k` (0 = i, 1 = j): (global index, local components).
+    fn columns(&self, k: usize) -> impl Iterator<Item = (usize, [f64; 3])> + '_ {
+        let m = self.m[k];
+        let n = if m.body.is_some() { 3 + m.modes() } else { 0 };
+        (0..n).map(move |c| {
+            let col = match c {
+                0 => [1.0, 0.0, 0.0],
+                1 => [0.0, 1.0, 0.0],
+                2 => [0.0, 0.0, 1.0],
+                _ => m.modal_column(&self.s[k], c - 3),
+            };
+            (m.first_dof + c, col)
+        })
+    }
+
+    /// Local velocities (m/s, rad/s).
+    #[must_use]
+    pub fn velocity(&self) -> [f64; 6] {
+        let mut out = [0.0; 6];
+        for (k, s) in self.s.iter().enumerate() {
+            let x = s.rdot - perp(s.w) * s.omega;
+            out[3 * k] = x.x;
+            out[3 * k + 1] = x.y;
+            out[3 * k + 2] = s.omega;
+        }
+        out
+    }
+
+    /// g_r . bias over both markers for a local gradient `g`: what the second time derivative of the
+    /// function has beyond `grad . (T a) + v_l^T H v_l` (m/s^2 or rad/s^2; zero for rigid bodies).
+    #[must_use]
+    pub fn bias_rate(&self, g: &[f64; 6]) -> f64 {
+        (0..2)
+            .map(|k| g[3 * k] * self.s[k].bias.x + g[3 * k + 1] * self.s[k].bias.y)
+            .sum()
+    }
+
+    /// Add the global image of the local 3-vector `g * s` of side `k` (0 = i, 1 = j) into `f`.
+    pub fn scatter_side(&self, k: usize, g: [f64; 3], s: f64, f: &mut [f64]) {
+        for (d, c) in self.columns(k) {
+            f[d] += s * (c[0] * g[0] + c[1] * g[1] + c[2] * g[2]);
+        }
+    }
+
+    /// Add the global image of local vector `g * s` into `f`.
+    pub fn scatter(&self, g: &[f64; 6], s: f64, f: &mut [f64]) {
+        for k in 0..2 {
+            for (d, c) in self.columns(k) {
+                f[d] += s * (c[0] * g[3 * k] + c[1] * g[3 * k + 1] + c[2] * g[3 * k + 2]);
+            }
+        }
+    }
+
+    /// Add s * a b^T (local outer product) into the global row-major n x n matrix.
+    pub fn scatter_outer(&self, a: &[f64; 6], b: &[f64; 6], s: f64, n: usize, m: &mut [f64]) {
+        let proj = |g: &[f64; 6], k: usize, c: &[f64; 3]| {
+            c[0] * g[3 * k] + c[1] * g[3 * k + 1] + c[2] * g[3 * k + 2]
+        };
+        for ka in 0..2 {
+            for (r, cr) in self.columns(ka) {
+                let ar = proj(a, ka, &cr);
+                if ar == 0.0 {
+                    continue;
+                }
+                for kb in 0..2 {
+                    for (c, cc) in self.columns(kb) {
+                        m[r * n + c] += s * ar * proj(b, kb, &cc);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Add s * T^T H T (local 6x6 Hessian) into the global row-major n x n matrix.
+    pub fn scatter_hess(&self, h: &[[f64; 6]; 6], s: f64, n: usize, m: &mut [f64]) {
+        for ka in 0..2 {
+            for (r, cr) in self.columns(ka) {
+                for kb in 0..2 {
+                    for (c, cc) in self.columns(kb) {
+                        let mut x = 0.0;
+                        for (p, crp) in cr.iter().enumerate() {
+                            if *crp == 0.0 {
+                                continue;
+                            }
+                            let row = &h[3 * ka + p];
+                            x += crp
+                                * (row[3 * kb] * cc[0]
+                                    + row[3 * kb + 1] * cc[1]
+                                    + row[3 * kb + 2] * cc[2]);
+                        }
+                        m[r * n + c] += s * x;
+                    }
+                }
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -177,12 +278,16 @@ mod tests {
             point: Vec2::new(0.3, -0.1),
             angle: 0.4,
             name: "a".into(),
+            first_dof: 0,
+            flex: None,
         };
         let mj = Marker {
             body: Some(1),
             point: Vec2::new(-0.2, 0.25),
             angle: -0.3,
             name: "b".into(),
+            first_dof: 3,
+            flex: None,
         };
         (mi, mj)
     }

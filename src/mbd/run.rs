@@ -58,7 +58,7 @@ impl Recorder {
                     (
                         name.clone()
                             .unwrap_or(format!("{body}.{}", coord_name(*coord))),
-                        Channel::Position(3 * b + coord_idx(*coord)),
+                        Channel::Position(sys.body_dof(b) + coord_idx(*coord)),
                     )
                 }
                 OutputSpec::Velocity { body, coord, name } => {
@@ -68,7 +68,7 @@ impl Recorder {
                     (
                         name.clone()
                             .unwrap_or(format!("{body}.{}_dot", coord_name(*coord))),
-                        Channel::Velocity(3 * b + coord_idx(*coord)),
+                        Channel::Velocity(sys.body_dof(b) + coord_idx(*coord)),
                     )
                 }
                 OutputSpec::Marker { marker, axis, name } => {

@@ -2,13 +2,63 @@
 //! switches, implementing [`MbsProblem`] (Eq. (6) with the variable-topology split of Eq. (7) and the
 //! event functions of Eq. (8)). Holds data only; the integrator owns its state and workspaces.
 
-use super::body::{Marker, RigidBody};
+use super::body::{FlexNode, Marker, RigidBody};
 use super::contact::{Contact, StopData};
-use super::force::{ForceCallback, ForceElement, scatter_hess};
+use super::error::MbdError;
+use super::force::{ForceCallback, ForceElement};
 use super::joint::{Constraint, ConstraintKind, Row};
-use super::pair;
+use super::pair::PairMap;
 use super::problem::{ConstraintEval, Direction, EventResponse, MbsProblem, Topology};
-use crate::math::Vec2;
+use crate::flex::ReducedBody;
+use crate::math::{DMat, Vec2, cross, perp, rot};
+use std::cell::RefCell;
+use std::sync::Arc;
+
+/// A flexible body of the system: the reduced body and its run-time options.
+///
+/// Its coordinates are q[d..d+3+k] = (x, y, theta, q_1..q_k) (frame origin in m, frame angle in
+/// rad, orthonormal modal coordinates) with d = [`System::body_dof`]. Applied per step: M(q) of
+/// [`ReducedBody::mass_matrix`], the quadratic-velocity forces, the elastic and modal damping forces,
+/// gravity on the deformed body and, when `geometric_stiffening` is on and the body has geometric
+/// stiffness matrices, `-K_geo q` with `K_geo = theta_dot^2 K_c + sum_i F_i K_i` (centrifugal from
+/// the frame's spin rate, axial end loads F_i = `preload_forces`, N; the frame-acceleration cases
+/// are not used).
+#[derive(Debug)]
+pub struct FlexPart {
+    /// Body index in [`System::bodies`].
+    pub body: usize,
+    /// The reduced body.
+    pub reduced: ReducedBody,
+    /// Whether the geometric stiffness is applied.
+    pub geometric_stiffening: bool,
+    /// Constant axial forces of the body's preload cases, N (missing ones are zero).
+    pub preload_forces: Vec<f64>,
+    work: RefCell<FlexWork>,
+}
+
+#[derive(Debug)]
+struct FlexWork {
+    m: DMat,
+    kg: DMat,
+    f: Vec<f64>,
+}
+
+impl FlexPart {
+    fn modes(&self) -> usize {
+        self.reduced.mode_count()
+    }
+
+    /// Writes the geometric stiffness for spin rate `omega` (rad/s) into `kg`; false when off.
+    fn geometric(&self, omega: f64, kg: &mut DMat) -> bool {
+        match (&self.reduced.geometric, self.geometric_stiffening) {
+            (Some(g), true) => {
+                g.assemble(omega, Vec2::zeros(), &self.preload_forces, kg);
+                true
+            }
+            _ => false,
+        }
+    }
+}
 
 /// What a user switch watches.
 #[derive(Clone, Debug, PartialEq)]
@@ -64,10 +114,13 @@ pub enum EventSource {
     Switch(usize),
 }
 
-/// A planar rigid multibody system. Body k owns coordinates q[3k..3k+3] = (x, y, theta).
+/// A planar rigid-flexible multibody system. Body k owns coordinates q[d..d+3] = (x, y, theta),
+/// d = [`System::body_dof`]`(k)`, followed by its modal coordinates when it is flexible.
 pub struct System {
-    /// Bodies.
+    /// Bodies (for a flexible body: its name, mass and polar moment about the frame origin).
     pub bodies: Vec<RigidBody>,
+    /// Flexible bodies.
+    pub flex: Vec<FlexPart>,
     /// Markers (on bodies or ground).
     pub markers: Vec<Marker>,
     /// Constraint elements (joints, drivers, stop rows).
@@ -87,6 +140,9 @@ pub struct System {
     /// Initial velocities (m/s, rad/s).
     pub v0: Vec<f64>,
     callbacks: Vec<Box<dyn ForceCallback>>,
+    body_dofs: Vec<usize>,
+    flex_of: Vec<Option<usize>>,
+    nq: usize,
     row_start: Vec<usize>,
     events: Vec<EventSource>,
     length_scale: f64,
@@ -99,6 +155,7 @@ impl System {
     pub fn new(gravity: Vec2) -> Self {
         Self {
             bodies: Vec::new(),
+            flex: Vec::new(),
             markers: Vec::new(),
             constraints: Vec::new(),
             forces: Vec::new(),
@@ -109,6 +166,9 @@ impl System {
             q0: Vec::new(),
             v0: Vec::new(),
             callbacks: Vec::new(),
+            body_dofs: Vec::new(),
+            flex_of: Vec::new(),
+            nq: 0,
             row_start: vec![0],
             events: Vec::new(),
             length_scale: 1e-3,
@@ -121,10 +181,107 @@ impl System {
         self.bodies.push(body);
         self.q0.extend_from_slice(&q0);
         self.v0.extend_from_slice(&v0);
+        self.body_dofs.push(self.nq);
+        self.flex_of.push(None);
+        self.nq += 3;
         self.bodies.len() - 1
     }
 
-    /// Add a marker on body `body` (`None`: ground) at body-frame point (m) and angle (rad).
+    /// Add a flexible body with initial frame coordinates (x, y, theta) (m, rad) and velocities
+    /// (m/s, rad/s), undeformed and at rest elastically; returns its index.
+    pub fn add_flex_body(
+        &mut self,
+        reduced: ReducedBody,
+        q0: [f64; 3],
+        v0: [f64; 3],
+        geometric_stiffening: bool,
+        preload_forces: Vec<f64>,
+    ) -> usize {
+        let k = reduced.mode_count();
+        let n = 3 + k;
+        self.bodies.push(RigidBody {
+            name: reduced.name.clone(),
+            mass: reduced.invariants.mass,
+            inertia: reduced.invariants.polar_moment,
+        });
+        self.q0.extend_from_slice(&q0);
+        self.q0.extend(std::iter::repeat_n(0.0, k));
+        self.v0.extend_from_slice(&v0);
+        self.v0.extend(std::iter::repeat_n(0.0, k));
+        self.body_dofs.push(self.nq);
+        self.flex_of.push(Some(self.flex.len()));
+        self.nq += n;
+        let body = self.bodies.len() - 1;
+        self.flex.push(FlexPart {
+            body,
+            reduced,
+            geometric_stiffening,
+            preload_forces,
+            work: RefCell::new(FlexWork {
+                m: DMat::zeros(n, n),
+                kg: DMat::zeros(k, k),
+                f: vec![0.0; n],
+            }),
+        });
+        body
+    }
+
+    /// The flexible part of body `k`, if it is flexible.
+    #[must_use]
+    pub fn flex_part(&self, k: usize) -> Option<&FlexPart> {
+        self.flex_of
+            .get(k)
+            .copied()
+            .flatten()
+            .map(|i| &self.flex[i])
+    }
+
+    /// Add a marker at FE node `node` of flexible body `body` with axis angle `angle` (rad, relative
+    /// to the node's undeformed tangent frame = the body frame); returns its index.
+    ///
+    /// # Errors
+    /// [`MbdError::Model`] when the body is not flexible or the node does not exist.
+    pub fn add_flex_marker(
+        &mut self,
+        body: usize,
+        node: usize,
+        angle: f64,
+        name: &str,
+    ) -> Result<usize, MbdError> {
+        let bad = |reason: String| MbdError::Model {
+            field: name.to_string(),
+            reason,
+        };
+        let part = self
+            .flex_part(body)
+            .ok_or_else(|| bad(format!("body {body} is not flexible")))?;
+        let shape = part.reduced.nodes.get(node).ok_or_else(|| {
+            bad(format!(
+                "node {node} out of range ({} nodes)",
+                part.reduced.nodes.len()
+            ))
+        })?;
+        let flex = FlexNode {
+            node,
+            translation: shape.translation.clone(),
+            rotation: shape.rotation.clone(),
+        };
+        let point = shape.position;
+        self.length_scale = self.length_scale.max(point.norm());
+        self.markers.push(Marker {
+            body: Some(body),
+            point,
+            angle,
+            name: name.to_string(),
+            first_dof: self.body_dofs[body],
+            flex: Some(Arc::new(flex)),
+        });
+        Ok(self.markers.len() - 1)
+    }
+
+    /// Add a marker on rigid body `body` (`None`: ground) at body-frame point (m) and angle (rad).
+    /// On a flexible body it is a point of the undeformed frame (use [`System::add_flex_marker`] for
+    /// a marker that follows the deformation).
     pub fn add_marker(
         &mut self,
         body: Option<usize>,
@@ -140,6 +297,8 @@ impl System {
             point,
             angle,
             name: name.to_string(),
+            first_dof: body.map_or(0, |b| self.body_dofs[b]),
+            flex: None,
         });
         self.markers.len() - 1
     }
@@ -210,10 +369,16 @@ impl System {
         self.callbacks.push(cb);
     }
 
-    /// First coordinate index of body `k` (its x; then y, theta).
+    /// First coordinate index of body `k` (its x; then y, theta and, when flexible, q_1..q_k).
     #[must_use]
     pub fn body_dof(&self, k: usize) -> usize {
-        3 * k
+        self.body_dofs[k]
+    }
+
+    /// First coordinate index of every body.
+    #[must_use]
+    pub fn body_dofs(&self) -> &[usize] {
+        &self.body_dofs
     }
 
     /// Index of the body called `name`.
@@ -258,7 +423,22 @@ impl System {
     pub fn mechanical_energy(&self, q: &[f64], v: &[f64]) -> f64 {
         let mut e = 0.0;
         for (k, b) in self.bodies.iter().enumerate() {
-            let i = 3 * k;
+            let i = self.body_dofs[k];
+            if let Some(p) = self.flex_part(k) {
+                let n = 3 + p.modes();
+                let mut w = p.work.borrow_mut();
+                let (qb, vb) = (&q[i..i + n], &v[i..i + n]);
+                p.reduced.mass_matrix(qb[2], &qb[3..], &mut w.m);
+                for r in 0..n {
+                    for c in 0..n {
+                        e += 0.5 * vb[r] * w.m[(r, c)] * vb[c];
+                    }
+                }
+                e += p.reduced.strain_energy(&qb[3..]);
+                let s = rot(qb[2]) * p.reduced.first_moment(&qb[3..]);
+                e -= self.gravity.dot(&(Vec2::new(qb[0], qb[1]) * b.mass + s));
+                continue;
+            }
             e += 0.5 * b.mass * (v[i] * v[i] + v[i + 1] * v[i + 1])
                 + 0.5 * b.inertia * v[i + 2] * v[i + 2];
             e -= b.mass * (self.gravity.x * q[i] + self.gravity.y * q[i + 1]);
@@ -268,6 +448,86 @@ impl System {
             .iter()
             .map(|f| f.potential(&self.markers, q))
             .sum::<f64>()
+    }
+
+    /// Gravity, quadratic-velocity, elastic, damping and geometric-stiffness forces of body `p`.
+    fn add_flex_forces(&self, p: &FlexPart, q: &[f64], v: &[f64], f: &mut [f64]) {
+        let i = self.body_dofs[p.body];
+        let k = p.modes();
+        let (qb, vb) = (&q[i..i + 3 + k], &v[i..i + 3 + k]);
+        let body = &p.reduced;
+        let mut w = p.work.borrow_mut();
+        let w = &mut *w;
+        body.quadratic_velocity_forces(qb[2], vb[2], &qb[3..], &vb[3..], &mut w.f);
+        for (o, x) in f[i..i + 3 + k].iter_mut().zip(&w.f) {
+            *o += x;
+        }
+        body.elastic_forces(&qb[3..], &vb[3..], &mut w.f[..k]);
+        for (o, x) in f[i + 3..i + 3 + k].iter_mut().zip(&w.f[..k]) {
+            *o += x;
+        }
+        // gravity on the deformed body (the frame-origin translation part is added with the rigid
+        // bodies): theta from the first moment, q from E_bar
+        let a = rot(qb[2]);
+        f[i + 2] += cross(a * body.first_moment(&qb[3..]), self.gravity);
+        let inv = &body.invariants;
+        for j in 0..k {
+            let e = a * Vec2::new(inv.modal_first_moment[0][j], inv.modal_first_moment[1][j]);
+            f[i + 3 + j] += e.dot(&self.gravity);
+        }
+        if p.geometric(vb[2], &mut w.kg) {
+            for r in 0..k {
+                let x: f64 = (0..k).map(|c| w.kg[(r, c)] * qb[3 + c]).sum();
+                f[i + 3 + r] -= x;
+            }
+        }
+    }
+
+    /// Tangents of the flexible forces: K_qq + K_geo - theta_dot^2 M_qq and the theta-gravity term into
+    /// K, D + 2 theta_dot G (Coriolis) and the spin-rate derivative of K_geo q into C. The q- and
+    /// theta-derivatives of the quadratic-velocity forces beyond these are neglected (Newton matrix
+    /// only; the residual stays exact).
+    fn add_flex_jacobians(
+        &self,
+        p: &FlexPart,
+        q: &[f64],
+        v: &[f64],
+        n: usize,
+        km: &mut [f64],
+        cm: &mut [f64],
+    ) {
+        let i = self.body_dofs[p.body];
+        let k = p.modes();
+        let body = &p.reduced;
+        let inv = &body.invariants;
+        let (theta, theta_dot) = (q[i + 2], v[i + 2]);
+        let a = rot(theta);
+        let s = a * body.first_moment(&q[i + 3..i + 3 + k]);
+        // d(cross(A s, g))/dtheta = cross(S A s, g)
+        km[(i + 2) * n + i + 2] -= cross(perp(s), self.gravity);
+        let mut w = p.work.borrow_mut();
+        let w = &mut *w;
+        let geo = p.geometric(theta_dot, &mut w.kg);
+        for r in 0..k {
+            let row = i + 3 + r;
+            let mut kcq = 0.0;
+            for c in 0..k {
+                let col = i + 3 + c;
+                let mut kk =
+                    body.modal_stiffness[(r, c)] - theta_dot * theta_dot * inv.modal_mass[(r, c)];
+                if geo {
+                    kk += w.kg[(r, c)];
+                    if let Some(g) = &body.geometric {
+                        kcq += g.centrifugal[(r, c)] * q[col];
+                    }
+                }
+                km[row * n + col] += kk;
+                cm[row * n + col] +=
+                    body.modal_damping[(r, c)] + 2.0 * theta_dot * inv.coriolis[(r, c)];
+            }
+            // K_geo q = theta_dot^2 K_c q + constant preload terms: d/dtheta_dot = 2 theta_dot K_c q
+            cm[row * n + i + 2] += 2.0 * theta_dot * kcq;
+        }
     }
 
     fn event_value(
@@ -314,7 +574,7 @@ impl System {
 
 impl MbsProblem for System {
     fn n_q(&self) -> usize {
-        3 * self.bodies.len()
+        self.nq
     }
 
     fn n_c(&self) -> usize {
@@ -336,11 +596,22 @@ impl MbsProblem for System {
         (self.q0.clone(), self.v0.clone())
     }
 
-    fn mass(&self, _q: &[f64], m: &mut [f64]) {
+    fn mass(&self, q: &[f64], m: &mut [f64]) {
         let n = self.n_q();
         m.iter_mut().for_each(|x| *x = 0.0);
         for (k, b) in self.bodies.iter().enumerate() {
-            let i = 3 * k;
+            let i = self.body_dofs[k];
+            if let Some(p) = self.flex_part(k) {
+                let nb = 3 + p.modes();
+                let mut w = p.work.borrow_mut();
+                p.reduced.mass_matrix(q[i + 2], &q[i + 3..i + nb], &mut w.m);
+                for r in 0..nb {
+                    for c in 0..nb {
+                        m[(i + r) * n + i + c] = w.m[(r, c)];
+                    }
+                }
+                continue;
+            }
             m[i * n + i] = b.mass;
             m[(i + 1) * n + i + 1] = b.mass;
             m[(i + 2) * n + i + 2] = b.inertia;
@@ -350,11 +621,15 @@ impl MbsProblem for System {
     fn forces(&mut self, t: f64, q: &[f64], v: &[f64], topo: &Topology, f: &mut [f64]) {
         f.iter_mut().for_each(|x| *x = 0.0);
         for (k, b) in self.bodies.iter().enumerate() {
-            f[3 * k] += b.mass * self.gravity.x;
-            f[3 * k + 1] += b.mass * self.gravity.y;
+            let i = self.body_dofs[k];
+            f[i] += b.mass * self.gravity.x;
+            f[i + 1] += b.mass * self.gravity.y;
+        }
+        for p in &self.flex {
+            self.add_flex_forces(p, q, v, f);
         }
         for fe in &self.forces {
-            fe.add(&self.markers, t, q, v, f, None);
+            fe.add(&self.markers, &self.body_dofs, t, q, v, f, None);
         }
         for (c, ct) in self.contacts.iter().enumerate() {
             ct.add(&self.markers, q, v, topo.impact_speed[c], f, None);
@@ -380,7 +655,18 @@ impl MbsProblem for System {
         let mut f = std::mem::take(&mut self.scratch);
         f.resize(n, 0.0);
         for fe in &self.forces {
-            fe.add(&self.markers, t, q, v, &mut f, Some((n, &mut *k, &mut *c)));
+            fe.add(
+                &self.markers,
+                &self.body_dofs,
+                t,
+                q,
+                v,
+                &mut f,
+                Some((n, &mut *k, &mut *c)),
+            );
+        }
+        for p in &self.flex {
+            self.add_flex_jacobians(p, q, v, n, k, c);
         }
         for (ci, ct) in self.contacts.iter().enumerate() {
             ct.add(
@@ -418,26 +704,22 @@ impl MbsProblem for System {
             let nr = c.rows();
             let on = topo.active[k];
             c.eval(&self.markers, t, q, v, &mut rows[..nr]);
-            let dofs = pair::pair_dofs(&self.markers[c.mi], &self.markers[c.mj]);
-            let vl = pair::gather(&dofs, v);
+            let pm = PairMap::at(&self.markers[c.mi], &self.markers[c.mj], q, v);
+            let vl = pm.velocity();
             for (kr, row) in rows[..nr].iter().enumerate() {
                 let r = r0 + kr;
                 out.phi[r] = row.f.value;
                 out.phi_t[r] = row.phi_t;
-                out.gamma[r] = -row.f.quad(&vl) - row.phi_tt;
+                out.gamma[r] = -row.f.quad(&vl) - pm.bias_rate(&row.f.grad) - row.phi_tt;
                 out.active[r] = on;
                 out.scale[r] = if c.row_is_length(kr) {
                     self.length_scale
                 } else {
                     1.0
                 };
-                for (d, g) in dofs.iter().zip(&row.f.grad) {
-                    if let Some(j) = d {
-                        out.jac[r * n + j] += g;
-                    }
-                }
+                pm.scatter(&row.f.grad, 1.0, &mut out.jac[r * n..(r + 1) * n]);
                 if let (Some(l), true) = (lambda, on) {
-                    scatter_hess(&dofs, &row.f.hess, l[r], n, &mut out.hess_lambda);
+                    pm.scatter_hess(&row.f.hess, l[r], n, &mut out.hess_lambda);
                 }
             }
         }
@@ -471,11 +753,8 @@ impl MbsProblem for System {
         match self.events[i] {
             EventSource::ContactGap(c) => {
                 let ct = &self.contacts[c];
-                let dofs = pair::pair_dofs(&self.markers[ct.mi], &self.markers[ct.mj]);
-                let rate = ct
-                    .state(&self.markers, q, v)
-                    .gap
-                    .rate(&pair::gather(&dofs, v));
+                let pm = PairMap::at(&self.markers[ct.mi], &self.markers[ct.mj], q, v);
+                let rate = ct.state(&self.markers, q, v).gap.rate(&pm.velocity());
                 if rate < 0.0 {
                     topo.impact_speed[c] = -rate;
                 }
@@ -494,11 +773,13 @@ impl MbsProblem for System {
                 }
                 let mut rows = [Row::default(); 1];
                 self.constraints[k].eval(&self.markers, t, q, v, &mut rows);
-                let dofs = pair::pair_dofs(
+                let pm = PairMap::at(
                     &self.markers[self.constraints[k].mi],
                     &self.markers[self.constraints[k].mj],
+                    q,
+                    v,
                 );
-                let approach = rows[0].f.rate(&pair::gather(&dofs, v));
+                let approach = rows[0].f.rate(&pm.velocity());
                 let rebound = -sd.restitution * approach;
                 if rebound < sd.rest_speed {
                     topo.active[k] = true;
