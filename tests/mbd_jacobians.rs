@@ -2,7 +2,8 @@
 //! K = -dQ/dq and C = -dQ/dv, the constraint Jacobian Psi_q (Eq. (9)), the geometric stiffness
 //! d(Psi_q^T lambda)/dq and the acceleration right-hand side gamma of every constraint row, on the
 //! element zoo (all joint, driver, spring, load and contact types), Andrews' mechanism and the
-//! slider-crank. Tolerance: 1e-6 relative to the largest entry plus the round-off floor of the
+//! slider-crank, and the flexible spin-up beam and slider-crank (with gravity switched on to exercise
+//! the gravity tangents of the deformed bodies). Tolerance: 1e-6 relative to the largest entry plus the round-off floor of the
 //! central differences (step 1e-6).
 
 mod common;
@@ -22,8 +23,12 @@ fn max_abs(x: &[f64]) -> f64 {
     x.iter().fold(0.0, |m, y| m.max(y.abs()))
 }
 
-fn check(name: &str) {
-    let model = common::model(name);
+/// `gravity` overrides the model's (to exercise the gravity tangents of flexible bodies).
+fn check(name: &str, gravity: Option<[f64; 2]>) {
+    let mut model = common::model(name);
+    if let Some(g) = gravity {
+        model.gravity = g;
+    }
     let mut sys = model.build().unwrap();
     let (n, nc) = (sys.n_q(), sys.n_c());
     let topo = sys.initial_topology();
@@ -118,11 +123,17 @@ fn check(name: &str) {
 
 #[test]
 fn analytic_jacobians_match_finite_differences_on_the_element_zoo() {
-    check("jacobian_zoo");
+    check("jacobian_zoo", None);
 }
 
 #[test]
 fn analytic_jacobians_match_finite_differences_on_andrews_and_the_slider_crank() {
-    check("andrews");
-    check("slider_crank");
+    check("andrews", None);
+    check("slider_crank", None);
+}
+
+#[test]
+fn constraint_derivatives_are_exact_on_flexible_bodies() {
+    check("spin_up", Some([0.7, -9.81]));
+    check("flexible_slider_crank", Some([0.7, -9.81]));
 }

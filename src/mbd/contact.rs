@@ -210,7 +210,7 @@ impl Contact {
         }
         if let Some((n, km, cm)) = jac {
             pm.scatter_outer(&cs.gap.grad, &cs.gap.grad, dfd, n, km);
-            pm.scatter_hess(&cs.gap.hess, -fnrm, n, km);
+            pm.scatter_hess(&cs.gap.hess, &cs.gap.grad, -fnrm, n, km);
             pm.scatter_outer(&cs.gap.grad, &cs.gap.grad, dfdd, n, cm);
             if self.friction > 0.0 {
                 let th = (vt / self.friction_speed).tanh();

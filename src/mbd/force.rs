@@ -146,7 +146,7 @@ impl ForceElement {
                         dt[i] = k * l.grad[i] + c * hvl[i];
                     }
                     pm.scatter_outer(&l.grad, &dt, 1.0, n, km);
-                    pm.scatter_hess(&l.hess, tension, n, km);
+                    pm.scatter_hess(&l.hess, &l.grad, tension, n, km);
                     pm.scatter_outer(&l.grad, &l.grad, *c, n, cm);
                 }
             }

@@ -242,8 +242,13 @@ impl<'a> PairMap<'a> {
         }
     }
 
-    /// Add s * T^T H T (local 6x6 Hessian) into the global row-major n x n matrix.
-    pub fn scatter_hess(&self, h: &[[f64; 6]; 6], s: f64, n: usize, m: &mut [f64]) {
+    /// Add s times the global Hessian of a pair function with local Hessian `h` and local gradient
+    /// `g` into the global row-major n x n matrix: T^T H T plus, on a flexible side with
+    /// c = g_r . w, c (t t^T - e_theta e_theta^T) with t = (0, 0, 1, Phi_r) (the frozen-rigid view
+    /// turns the offset with the slope, the body does not) and g_r . S A Phi_t,j in the
+    /// (theta, q_j) entries (d2 r / d theta d q_j). Exact for rigid and flexible markers.
+    #[allow(clippy::too_many_arguments)]
+    pub fn scatter_hess(&self, h: &[[f64; 6]; 6], g: &[f64; 6], s: f64, n: usize, m: &mut [f64]) {
         for ka in 0..2 {
             for (r, cr) in self.columns(ka) {
                 for kb in 0..2 {
@@ -261,6 +266,28 @@ impl<'a> PairMap<'a> {
                         }
                         m[r * n + c] += s * x;
                     }
+                }
+            }
+        }
+        for k in 0..2 {
+            let mk = self.m[k];
+            let Some(f) = &mk.flex else { continue };
+            let st = &self.s[k];
+            let gr = Vec2::new(g[3 * k], g[3 * k + 1]);
+            let cw = s * gr.dot(&st.w);
+            let d = mk.first_dof;
+            let nm = f.rotation.len();
+            let a = crate::math::rot(st.theta);
+            let th = d + 2;
+            for i in 0..nm {
+                let ri = f.rotation[i];
+                let cross = s * gr.dot(&perp(
+                    a * Vec2::new(f.translation[0][i], f.translation[1][i]),
+                ));
+                m[th * n + d + 3 + i] += cw * ri + cross;
+                m[(d + 3 + i) * n + th] += cw * ri + cross;
+                for j in 0..nm {
+                    m[(d + 3 + i) * n + d + 3 + j] += cw * ri * f.rotation[j];
                 }
             }
         }

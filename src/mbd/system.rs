@@ -483,10 +483,9 @@ impl System {
         }
     }
 
-    /// Tangents of the flexible forces: K_qq + K_geo - theta_dot^2 M_qq and the theta-gravity term into
-    /// K, D + 2 theta_dot G (Coriolis) and the spin-rate derivative of K_geo q into C. The q- and
-    /// theta-derivatives of the quadratic-velocity forces beyond these are neglected (Newton matrix
-    /// only; the residual stays exact).
+    /// Tangents K = -dQ/dq and C = -dQ/dv of the flexible body's gravity, quadratic-velocity,
+    /// elastic, damping and geometric-stiffness forces (exact; the q-dependence of the mass matrix
+    /// itself is not part of these and is neglected in the Newton matrix).
     fn add_flex_jacobians(
         &self,
         p: &FlexPart,
@@ -500,34 +499,69 @@ impl System {
         let k = p.modes();
         let body = &p.reduced;
         let inv = &body.invariants;
-        let (theta, theta_dot) = (q[i + 2], v[i + 2]);
+        let (qm, vm) = (&q[i + 3..i + 3 + k], &v[i + 3..i + 3 + k]);
+        let (theta, td) = (q[i + 2], v[i + 2]);
         let a = rot(theta);
-        let s = a * body.first_moment(&q[i + 3..i + 3 + k]);
-        // d(cross(A s, g))/dtheta = cross(S A s, g)
-        km[(i + 2) * n + i + 2] -= cross(perp(s), self.gravity);
+        let g = self.gravity;
+        let s_b = body.first_moment(qm);
+        let e_b = |j: usize| Vec2::new(inv.modal_first_moment[0][j], inv.modal_first_moment[1][j]);
+        let mut e_qd = Vec2::zeros();
+        for (j, x) in vm.iter().enumerate() {
+            e_qd += e_b(j) * *x;
+        }
+        let s = a * s_b;
+        let fr = a * (s_b * (td * td) - perp(e_qd) * (2.0 * td));
         let mut w = p.work.borrow_mut();
         let w = &mut *w;
-        let geo = p.geometric(theta_dot, &mut w.kg);
+        let geo = p.geometric(td, &mut w.kg);
+        let (x, y, th) = (i, i + 1, i + 2);
+        // R rows
+        let pfr = perp(fr);
+        km[x * n + th] -= pfr.x;
+        km[y * n + th] -= pfr.y;
+        let dfr = a * (s_b * (2.0 * td) - perp(e_qd) * 2.0);
+        cm[x * n + th] -= dfr.x;
+        cm[y * n + th] -= dfr.y;
+        // theta row
+        km[th * n + th] -= cross(perp(s), g);
+        let mut dj = 0.0;
         for r in 0..k {
+            let (mut mq, mut mqd, mut gqd, mut kcq) = (0.0, 0.0, 0.0, 0.0);
+            for c in 0..k {
+                mq += inv.modal_mass[(r, c)] * qm[c];
+                mqd += inv.modal_mass[(r, c)] * vm[c];
+                gqd += inv.coriolis[(r, c)] * vm[c];
+                if let (true, Some(gs)) = (geo, &body.geometric) {
+                    kcq += gs.centrifugal[(r, c)] * qm[c];
+                }
+            }
+            dj += inv.polar_moment_modal[r] * vm[r] + 2.0 * qm[r] * mqd;
             let row = i + 3 + r;
-            let mut kcq = 0.0;
+            let ae = a * e_b(r);
+            // R columns of q_r and q_dot_r
+            km[x * n + row] -= td * td * ae.x;
+            km[y * n + row] -= td * td * ae.y;
+            let ase = perp(ae) * (2.0 * td);
+            cm[x * n + row] += ase.x;
+            cm[y * n + row] += ase.y;
+            // theta row, q_r column
+            km[th * n + row] += 2.0 * td * mqd - cross(ae, g);
+            cm[th * n + row] += td * (inv.polar_moment_modal[r] + 2.0 * mq);
+            // q_r row, theta columns
+            km[row * n + th] -= perp(ae).dot(&g);
+            cm[row * n + th] +=
+                -2.0 * td * (0.5 * inv.polar_moment_modal[r] + mq) + 2.0 * gqd + 2.0 * td * kcq;
             for c in 0..k {
                 let col = i + 3 + c;
-                let mut kk =
-                    body.modal_stiffness[(r, c)] - theta_dot * theta_dot * inv.modal_mass[(r, c)];
+                let mut kk = body.modal_stiffness[(r, c)] - td * td * inv.modal_mass[(r, c)];
                 if geo {
                     kk += w.kg[(r, c)];
-                    if let Some(g) = &body.geometric {
-                        kcq += g.centrifugal[(r, c)] * q[col];
-                    }
                 }
                 km[row * n + col] += kk;
-                cm[row * n + col] +=
-                    body.modal_damping[(r, c)] + 2.0 * theta_dot * inv.coriolis[(r, c)];
+                cm[row * n + col] += body.modal_damping[(r, c)] + 2.0 * td * inv.coriolis[(r, c)];
             }
-            // K_geo q = theta_dot^2 K_c q + constant preload terms: d/dtheta_dot = 2 theta_dot K_c q
-            cm[row * n + i + 2] += 2.0 * theta_dot * kcq;
         }
+        cm[th * n + th] += dj;
     }
 
     fn event_value(
@@ -719,7 +753,7 @@ impl MbsProblem for System {
                 };
                 pm.scatter(&row.f.grad, 1.0, &mut out.jac[r * n..(r + 1) * n]);
                 if let (Some(l), true) = (lambda, on) {
-                    pm.scatter_hess(&row.f.hess, l[r], n, &mut out.hess_lambda);
+                    pm.scatter_hess(&row.f.hess, &row.f.grad, l[r], n, &mut out.hess_lambda);
                 }
             }
         }
