@@ -24,6 +24,7 @@ struct Run {
     /// (crank angle rad, deflection / L).
     samples: Vec<(f64, f64)>,
     max_residual: f64,
+    stats: flextrip::mbd::Stats,
 }
 
 fn run(elements: usize, modes: usize, rtol: f64) -> Run {
@@ -55,6 +56,7 @@ fn run(elements: usize, modes: usize, rtol: f64) -> Run {
     Run {
         samples,
         max_residual: integ.state().stats.max_constraint_residual,
+        stats: integ.state().stats.clone(),
     }
 }
 
@@ -104,6 +106,7 @@ fn flexible_slider_crank_midpoint_deflection_converges() {
         diff(&base, &tight),
         fine.max_residual
     );
+    println!("stats 4 el: {:?}\nstats 8 el: {:?}", base.stats, fine.stats);
     for (th, d) in fine.samples.iter().step_by(30) {
         println!("crank {:6.1} deg  deflection/L = {d:+.4e}", deg(*th));
     }

@@ -2,8 +2,10 @@
 //! K = -dQ/dq and C = -dQ/dv, the constraint Jacobian Psi_q (Eq. (9)), the geometric stiffness
 //! d(Psi_q^T lambda)/dq and the acceleration right-hand side gamma of every constraint row, on the
 //! element zoo (all joint, driver, spring, load and contact types), Andrews' mechanism and the
-//! slider-crank, and the flexible spin-up beam and slider-crank (with gravity switched on to exercise
-//! the gravity tangents of the deformed bodies). Tolerance: 1e-6 relative to the largest entry plus the round-off floor of the
+//! slider-crank, and on flexible bodies: the spin-up beam and the flexible slider-crank (with
+//! gravity switched on to exercise the gravity tangents of the deformed bodies) and `flex_zoo`
+//! (every element on FE-node markers; its circle contact is penetrated at the test state, its line
+//! contact is not). Tolerance: 1e-6 relative to the largest entry plus the round-off floor of the
 //! central differences (step 1e-6).
 
 mod common;
@@ -133,7 +135,8 @@ fn analytic_jacobians_match_finite_differences_on_andrews_and_the_slider_crank()
 }
 
 #[test]
-fn constraint_derivatives_are_exact_on_flexible_bodies() {
+fn analytic_jacobians_match_finite_differences_on_flexible_bodies() {
     check("spin_up", Some([0.7, -9.81]));
     check("flexible_slider_crank", Some([0.7, -9.81]));
+    check("flex_zoo", None);
 }

@@ -146,6 +146,7 @@ impl ForceElement {
                         dt[i] = k * l.grad[i] + c * hvl[i];
                     }
                     pm.scatter_outer(&l.grad, &dt, 1.0, n, km);
+                    pm.scatter_outer_correction(&l.grad, &l.grad, *c, v, n, km);
                     pm.scatter_hess(&l.hess, &l.grad, tension, n, km);
                     pm.scatter_outer(&l.grad, &l.grad, *c, n, cm);
                 }
@@ -173,6 +174,18 @@ impl ForceElement {
                         km[(k0 + 1) * n + k0 + 2] -= dp.y;
                     } else {
                         km[(k0 + 2) * n + k0 + 2] += s.w.dot(&fw);
+                    }
+                    // on a flexible marker: Q_theta = cross(A u(q), f), Q_qj = (A Phi_t,j) . f
+                    if let Some(fl) = &m.flex {
+                        let a = crate::math::rot(s.theta);
+                        for j in 0..fl.rotation.len() {
+                            let aphi = a * Vec2::new(fl.translation[0][j], fl.translation[1][j]);
+                            let col = k0 + 3 + j;
+                            km[(k0 + 2) * n + col] -= cross(aphi, fw);
+                            if !*body_frame {
+                                km[col * n + k0 + 2] -= perp(aphi).dot(&fw);
+                            }
+                        }
                     }
                 }
             }

@@ -242,6 +242,57 @@ impl<'a> PairMap<'a> {
         }
     }
 
+    /// Add s (T^T a) (C v)^T into the global row-major n x n matrix, with C the flexible-side
+    /// correction of [`PairMap::scatter_hess`] for gradient `g` and `v` the global velocities: with
+    /// `scatter_outer(a, H_l v_l)` this gives s (T^T a) (H v)^T, the derivative of a rate (a damper
+    /// force) with respect to q. Nothing on rigid bodies.
+    #[allow(clippy::too_many_arguments)]
+    pub fn scatter_outer_correction(
+        &self,
+        a: &[f64; 6],
+        g: &[f64; 6],
+        s: f64,
+        v: &[f64],
+        n: usize,
+        m: &mut [f64],
+    ) {
+        for k in 0..2 {
+            let mk = self.m[k];
+            let Some(f) = &mk.flex else { continue };
+            let st = &self.s[k];
+            let gr = Vec2::new(g[3 * k], g[3 * k + 1]);
+            let cw = gr.dot(&st.w);
+            let d = mk.first_dof;
+            let nm = f.rotation.len();
+            let rot = crate::math::rot(st.theta);
+            let cross = |i: usize| {
+                gr.dot(&perp(
+                    rot * Vec2::new(f.translation[0][i], f.translation[1][i]),
+                ))
+            };
+            let vq = &v[d + 3..d + 3 + nm];
+            let slope_rate: f64 = f.rotation.iter().zip(vq).map(|(r, x)| r * x).sum();
+            // (C v) on the theta and modal columns
+            let cv_theta: f64 = (0..nm)
+                .map(|i| (cw * f.rotation[i] + cross(i)) * vq[i])
+                .sum();
+            for kr in 0..2 {
+                for (r, cr) in self.columns(kr) {
+                    let ar = cr[0] * a[3 * kr] + cr[1] * a[3 * kr + 1] + cr[2] * a[3 * kr + 2];
+                    if ar == 0.0 {
+                        continue;
+                    }
+                    m[r * n + d + 2] += s * ar * cv_theta;
+                    for i in 0..nm {
+                        let cvi = (cw * f.rotation[i] + cross(i)) * v[d + 2]
+                            + cw * f.rotation[i] * slope_rate;
+                        m[r * n + d + 3 + i] += s * ar * cvi;
+                    }
+                }
+            }
+        }
+    }
+
     /// Add s times the global Hessian of a pair function with local Hessian `h` and local gradient
     /// `g` into the global row-major n x n matrix: T^T H T plus, on a flexible side with
     /// c = g_r . w, c (t t^T - e_theta e_theta^T) with t = (0, 0, 1, Phi_r) (the frozen-rigid view
