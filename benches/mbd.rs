@@ -1,6 +1,9 @@
 //! Multibody engine benchmarks (issue 4): wall time to integrate Andrews' squeezing mechanism over
 //! 3 ms (report per simulated second = time / 0.003), with the Newton matrix reused versus refreshed
-//! in every iteration, and the cost of one 10 us communication step of the driven slider-crank.
+//! in every iteration, the cost of one 10 us communication step of the driven slider-crank, and the
+//! flexible slider-crank (tests/models/flexible_slider_crank.toml: 4 elements, 4 fixed-interface
+//! modes, rtol 1e-6) over its first crank revolution, 2 pi / 150 s (report per simulated second =
+//! time / 0.0418879).
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use flextrip::mbd::model_file::ModelFile;
@@ -99,9 +102,24 @@ fn communication_step(c: &mut Criterion) {
     }
 }
 
+fn flexible(c: &mut Criterion) {
+    let model = load("flexible_slider_crank");
+    let t_rev = 2.0 * std::f64::consts::PI / 150.0;
+    c.bench_function("flexible_slider_crank_1rev", |b| {
+        b.iter_batched(
+            || setup(&model, model.settings.clone()),
+            |(mut sys, mut integ)| {
+                run_to(&mut sys, &mut integ, t_rev);
+                black_box(integ.state().q[6])
+            },
+            BatchSize::SmallInput,
+        )
+    });
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(3)).sample_size(10);
-    targets = andrews, communication_step
+    targets = andrews, communication_step, flexible
 }
 criterion_main!(benches);

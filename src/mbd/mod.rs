@@ -2,7 +2,8 @@
 //! force elements, unilateral contacts, the generalized-alpha integrator with events.
 //!
 //! The equations of motion are the index-3 DAE of Eq. (6) in absolute coordinates
-//! xi = (x, y, theta) per body,
+//! xi = (x, y, theta) per rigid body and floating-frame coordinates xi = (x, y, theta, q_1..q_k) per
+//! flexible body ([`System::add_flex_body`], markers at FE nodes by [`System::add_flex_marker`]),
 //!
 //! ```text
 //! M a - Q(t, q, v) + Psi_q^T lambda = 0,    Psi(q, t) = 0,
@@ -28,6 +29,12 @@
 //! # Ok::<(), flextrip::mbd::MbdError>(())
 //! ```
 //!
+//! On a flexible body the mass matrix M(q) and the quadratic-velocity, elastic, modal damping, gravity
+//! and geometric-stiffness forces come from [`crate::flex::ReducedBody`]; the force tangents and the
+//! constraint Jacobian, its Hessian and the acceleration right-hand side are exact, while the
+//! derivative of M(q) a with respect to q is left out of the Newton matrix (the residual stays exact;
+//! only the Newton convergence rate is affected).
+//!
 //! Loads from other physics enter through [`ForceCallback`] ([`System::add_callback`]). Model files
 //! (TOML) are described in [`model_file`] and `docs/model-format.md`.
 
@@ -45,7 +52,7 @@ mod profile;
 mod run;
 mod system;
 
-pub use body::{Marker, MarkerState, RigidBody};
+pub use body::{FlexNode, Marker, MarkerState, RigidBody};
 pub use contact::{Contact, ContactState, DampingModel, StopData, Surface};
 pub use error::MbdError;
 pub use force::{ForceCallback, ForceElement};
@@ -57,4 +64,4 @@ pub use lu::Lu;
 pub use problem::{ConstraintEval, Direction, EventResponse, MbsProblem, Topology};
 pub use profile::Profile;
 pub use run::{Recorder, RunResult, run_model, run_model_file};
-pub use system::{Condition, EventSource, Switch, System};
+pub use system::{Condition, EventSource, FlexPart, Switch, System};
