@@ -1,4 +1,4 @@
-//! Model files (issue 4): errors name the field and the reason, and `flextrip simulate` runs a model
+//! Model files (issue 4): errors name the field and the reason (also in `[[flex_bodies]]`), and `flextrip simulate` runs a model
 //! file standalone and writes the requested outputs as CSV.
 
 mod common;
@@ -33,6 +33,24 @@ fn model_errors_name_the_field_and_the_reason() {
         "{base}[[joints]]\nname = \"j\"\ntype = \"hinge\"\ni = \"a/P\"\nj = \"a/P\"\n"
     ));
     assert!(r.contains("hinge"), "{r}");
+    let flex = "[[flex_bodies]]\nname = \"f\"\nnodes = [[0.0, 0.0], [1.0, 0.0]]\nsubdivide = 4\n\
+                sections = [{ E = 2e11, rho = 7850.0, A = 1e-4, I = 1e-9 }]\nboundary_nodes = [0, 1]\n";
+    let (f, r) = field_of(&format!("{flex}markers = {{ A = 9 }}\n"));
+    assert_eq!(f, "flex_bodies[0].markers.A");
+    assert!(r.contains("out of range"), "{r}");
+    let (f, r) = field_of(&format!("{flex}colour = \"red\"\n"));
+    assert_eq!(f, "flex_bodies[0].colour");
+    assert!(r.contains("unknown field"), "{r}");
+    let (f, r) = field_of(&format!("{flex}{}", base.replace("\"a\"", "\"f\"")));
+    assert_eq!(f, "flex_bodies[0].name");
+    assert!(r.contains("duplicate"), "{r}");
+    let ok = format!("{flex}markers = {{ A = 0, B = 4 }}\n");
+    let sys = ModelFile::parse(&ok).unwrap().build().unwrap();
+    assert_eq!(sys.body_dof(0), 0);
+    assert_eq!(
+        sys.q0.len(),
+        3 + sys.flex_part(0).unwrap().reduced.mode_count()
+    );
 }
 
 #[test]

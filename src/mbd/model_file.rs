@@ -174,6 +174,9 @@ pub struct FlexBodyEntry {
     /// Named markers at FE nodes.
     #[serde(default)]
     pub markers: BTreeMap<String, FlexMarkerSpec>,
+    /// Keys that are neither of the above nor of `FlexBodySpec`: rejected by [`ModelFile::build`].
+    #[serde(flatten, default, skip_serializing)]
+    pub unknown: BTreeMap<String, toml::Value>,
 }
 
 /// Joint types.
@@ -679,6 +682,9 @@ impl ModelFile {
             }
             if sys.body_index(name).is_some() {
                 return Err(err(f("name"), format!("duplicate body `{name}`")));
+            }
+            if let Some(key) = b.unknown.keys().next() {
+                return Err(err(f(key), "unknown field"));
             }
             let base = self.base_dir.clone().unwrap_or_default();
             let reduced = b
