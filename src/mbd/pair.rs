@@ -246,7 +246,6 @@ impl<'a> PairMap<'a> {
     /// correction of [`PairMap::scatter_hess`] for gradient `g` and `v` the global velocities: with
     /// `scatter_outer(a, H_l v_l)` this gives s (T^T a) (H v)^T, the derivative of a rate (a damper
     /// force) with respect to q. Nothing on rigid bodies.
-    #[allow(clippy::too_many_arguments)]
     pub fn scatter_outer_correction(
         &self,
         a: &[f64; 6],
@@ -298,7 +297,6 @@ impl<'a> PairMap<'a> {
     /// c = g_r . w, c (t t^T - e_theta e_theta^T) with t = (0, 0, 1, Phi_r) (the frozen-rigid view
     /// turns the offset with the slope, the body does not) and g_r . S A Phi_t,j in the
     /// (theta, q_j) entries (d2 r / d theta d q_j). Exact for rigid and flexible markers.
-    #[allow(clippy::too_many_arguments)]
     pub fn scatter_hess(&self, h: &[[f64; 6]; 6], g: &[f64; 6], s: f64, n: usize, m: &mut [f64]) {
         for ka in 0..2 {
             for (r, cr) in self.columns(ka) {

@@ -27,7 +27,8 @@ use std::sync::Arc;
 pub struct FlexPart {
     /// Body index in [`System::bodies`].
     pub body: usize,
-    /// The reduced body.
+    /// The reduced body (read it freely; replacing it by one with another mode count would not fit
+    /// the system's coordinates and buffers).
     pub reduced: ReducedBody,
     /// Whether the geometric stiffness is applied.
     pub geometric_stiffening: bool,
@@ -418,7 +419,8 @@ impl System {
         self.length_scale
     }
 
-    /// Kinetic energy plus gravity and spring potential, J (contacts and loads excluded).
+    /// Kinetic energy (1/2 v^T M(q) v on flexible bodies) plus gravity and spring potential and the
+    /// strain energy of flexible bodies, J (contacts, loads and geometric stiffness excluded).
     #[must_use]
     pub fn mechanical_energy(&self, q: &[f64], v: &[f64]) -> f64 {
         let mut e = 0.0;
