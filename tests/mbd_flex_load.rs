@@ -33,6 +33,8 @@ impl ForceCallback for Uniform {
 fn uniform_load_on_a_flexible_cantilever_gives_the_static_deflection() {
     let mut model = common::model("spin_up");
     model.drivers[0].profile = Profile::Polynomial { coeffs: vec![0.0] };
+    // 2 % modal damping (the spin-up model is undamped) so that the ramp's small vibration decays
+    model.flex_bodies[0].spec.damping_ratios = vec![0.02];
     let spec = model.flex_bodies[0].spec.clone();
     let mut sys = model.build().unwrap();
     let fe = spec.beam_model().unwrap();

@@ -1,7 +1,8 @@
 //! Spin-up beam (issue 4, flexible must-show): Kane, Ryan & Banerjee, "Dynamics of a cantilever beam
 //! attached to a moving base", J. Guidance 10(2), 1987, and Simo & Vu-Quoc, "On the dynamics of
 //! flexible beams under large overall motions — the plane case", J. Appl. Mech. 53, 1986. A 10 m
-//! cantilever is spun up to W = 6 rad/s in T = 15 s (above its first bending frequency, 3.8 rad/s).
+//! cantilever is spun up to W = 6 rad/s in T = 15 s (above its first bending frequency, 3.8 rad/s);
+//! no modal damping, as in the references.
 //! With geometric (centrifugal) stiffening the tip deflection in the hub frame stays bounded and
 //! returns toward zero after the spin-up; the linear floating-frame model without it diverges.
 
