@@ -182,9 +182,8 @@ impl Integrator {
         }
     }
 
-    /// Event function i after a step of size tau from the snapshot (s).
-    fn event_after<P: MbsProblem>(&mut self, p: &mut P, i: usize, tau: f64) -> Option<f64> {
-        self.attempt(p, tau).ok()?;
+    /// Evaluates the event functions at the current state into `ws.g_new`.
+    fn eval_events<P: MbsProblem>(&mut self, p: &mut P) {
         let st = &self.state;
         p.events(
             st.t,
@@ -194,6 +193,12 @@ impl Integrator {
             &st.topology,
             &mut self.ws.g_new,
         );
+    }
+
+    /// Event function i after a step of size tau from the snapshot (s).
+    fn event_after<P: MbsProblem>(&mut self, p: &mut P, i: usize, tau: f64) -> Option<f64> {
+        self.attempt(p, tau).ok()?;
+        self.eval_events(p);
         Some(self.ws.g_new[i])
     }
 
@@ -319,15 +324,7 @@ impl Integrator {
             // events
             let ne = self.ws.g_new.len();
             if ne > 0 {
-                let st = &self.state;
-                p.events(
-                    st.t,
-                    &st.q,
-                    &st.v,
-                    &st.lambda,
-                    &st.topology,
-                    &mut self.ws.g_new,
-                );
+                self.eval_events(p);
                 let mut any = false;
                 for i in 0..ne {
                     let old = self.state.event_sign[i];
@@ -398,15 +395,7 @@ impl Integrator {
         if resp.topology_changed || resp.impact.is_some() {
             self.make_consistent(p, resp.impact, resp.topology_changed)?;
         }
-        let st = &self.state;
-        p.events(
-            st.t,
-            &st.q,
-            &st.v,
-            &st.lambda,
-            &st.topology,
-            &mut self.ws.g_new,
-        );
+        self.eval_events(p);
         for k in 0..ne {
             let old = self.state.event_sign[k];
             let fallback = if k == i { -old } else { old };
