@@ -9,6 +9,7 @@ use flextrip::flex::ProjectedLoad;
 use flextrip::math::Vec2;
 use flextrip::mbd::{ForceCallback, Integrator, Profile, Stop};
 
+#[derive(Clone)]
 struct Uniform {
     load: ProjectedLoad,
     dof: usize,

@@ -15,7 +15,10 @@ use crate::math::{Vec2, cross, perp};
 /// q_1..q_k; forces are N on x, y, N m on theta and modal forces on q (a distributed load on a
 /// flexible body: [`crate::flex::ProjectedLoad::add_generalized_force`] on the body's slice
 /// `f[d..d + 3 + k]`).
-pub trait ForceCallback {
+///
+/// Callbacks are `Send` and `Clone` (through [`CloneCallback`], implemented for every `Clone` type), so
+/// that a [`super::System`] can be cloned with them, e.g. for an FMU state snapshot.
+pub trait ForceCallback: Send + CloneCallback {
     /// Add the generalized forces Q(t, q, v) into `f` (N, N m).
     fn add_forces(&mut self, t: f64, q: &[f64], v: &[f64], f: &mut [f64]);
 
@@ -31,6 +34,24 @@ pub trait ForceCallback {
         _c: &mut [f64],
     ) -> bool {
         false
+    }
+}
+
+/// Cloning a boxed [`ForceCallback`]; implemented for every `Clone` callback.
+pub trait CloneCallback {
+    /// A boxed copy.
+    fn clone_box(&self) -> Box<dyn ForceCallback>;
+}
+
+impl<T: ForceCallback + Clone + 'static> CloneCallback for T {
+    fn clone_box(&self) -> Box<dyn ForceCallback> {
+        Box::new(self.clone())
+    }
+}
+
+impl Clone for Box<dyn ForceCallback> {
+    fn clone(&self) -> Self {
+        self.clone_box()
     }
 }
 

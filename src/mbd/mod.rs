@@ -55,7 +55,7 @@ mod system;
 pub use body::{FlexNode, Marker, MarkerState, RigidBody};
 pub use contact::{Contact, ContactState, DampingModel, StopData, Surface};
 pub use error::MbdError;
-pub use force::{ForceCallback, ForceElement};
+pub use force::{CloneCallback, ForceCallback, ForceElement};
 pub use integrator::{
     Coefficients, Integrator, JacobianStrategy, NewtonMatrix, Settings, State, Stats, Stop,
 };

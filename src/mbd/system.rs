@@ -23,7 +23,7 @@ use std::sync::Arc;
 /// stiffness matrices, `-K_geo q` with `K_geo = theta_dot^2 K_c + sum_i F_i K_i` (centrifugal from
 /// the frame's spin rate, axial end loads F_i = `preload_forces`, N; the frame-acceleration cases
 /// are not used).
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub struct FlexPart {
     /// Body index in [`System::bodies`].
     pub body: usize,
@@ -37,7 +37,7 @@ pub struct FlexPart {
     work: RefCell<FlexWork>,
 }
 
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 struct FlexWork {
     m: DMat,
     kg: DMat,
@@ -117,6 +117,7 @@ pub enum EventSource {
 
 /// A planar rigid-flexible multibody system. Body k owns coordinates q[d..d+3] = (x, y, theta),
 /// d = [`System::body_dof`]`(k)`, followed by its modal coordinates when it is flexible.
+#[derive(Clone)]
 pub struct System {
     /// Bodies (for a flexible body: its name, mass and polar moment about the frame origin).
     pub bodies: Vec<RigidBody>,

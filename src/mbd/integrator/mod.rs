@@ -45,6 +45,18 @@ pub struct Integrator {
     ws: Work,
 }
 
+/// A copy carries the settings and the complete [`State`] (continuing from it is bit-identical); the
+/// workspaces are fresh, since nothing in them survives a step.
+impl Clone for Integrator {
+    fn clone(&self) -> Self {
+        Self {
+            settings: self.settings.clone(),
+            state: self.state.clone(),
+            ws: Work::new(self.ws.n, self.ws.nc, self.ws.g_base.len()),
+        }
+    }
+}
+
 fn sgn(x: f64, fallback: i8) -> i8 {
     if x > 0.0 {
         1
