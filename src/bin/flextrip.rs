@@ -6,6 +6,8 @@
 //! flextrip modes MODEL                         Craig-Bampton frequencies of each flexible body beside
 //!                                              the full-FE ones
 //! flextrip simulate MODEL --t-end T --out CSV  run a multibody model file standalone
+//! flextrip settle MODEL [--out FILE]           write the static equilibrium of the initial state
+//!                                              back into the model file (or into FILE)
 //! ```
 
 use flextrip::breaker::variables::{VARIABLES, Value};
@@ -18,7 +20,8 @@ const USAGE: &str = "usage:
   flextrip package [--lib target/release/libflextrip.so] [--out fmu/FlexTrip.fmu]
   flextrip describe [--xml]
   flextrip modes MODEL
-  flextrip simulate MODEL.toml --t-end SECONDS --out FILE.csv";
+  flextrip simulate MODEL.toml --t-end SECONDS --out FILE.csv
+  flextrip settle MODEL.toml [--out FILE.toml]";
 
 fn option(args: &[String], name: &str, default: &str) -> Result<PathBuf, String> {
     match args.iter().position(|a| a == name) {
@@ -121,6 +124,23 @@ fn simulate(args: &[String]) -> Result<(), String> {
         .map_err(|e| e.to_string())
 }
 
+fn settle(args: &[String]) -> Result<(), String> {
+    let (model, out) = match args {
+        [m] => (m.clone(), m.clone()),
+        [m, o, f] if o == "--out" => (m.clone(), f.clone()),
+        _ => return Err(format!("expected MODEL [--out FILE]\n{USAGE}")),
+    };
+    let text = std::fs::read_to_string(&model).map_err(|e| format!("{model}: {e}"))?;
+    let base = std::path::Path::new(&model).parent().map(PathBuf::from);
+    let (new, report) = flextrip::mbd::settle_text(&text, base).map_err(|e| e.to_string())?;
+    std::fs::write(&out, new).map_err(|e| format!("{out}: {e}"))?;
+    println!(
+        "settled in {} Newton iterations: force residual {:.3e} N (N m), constraint residual {:.3e}; wrote {out}",
+        report.iterations, report.residual, report.constraint_residual
+    );
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
@@ -128,6 +148,7 @@ fn main() -> ExitCode {
         Some("describe") => describe(&args[1..]),
         Some("modes") => modes(&args[1..]),
         Some("simulate") => simulate(&args[1..]).map_err(|e| format!("simulate: {e}")),
+        Some("settle") => settle(&args[1..]).map_err(|e| format!("settle: {e}")),
         Some("-h" | "--help") => {
             println!("{USAGE}");
             Ok(())

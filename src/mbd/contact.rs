@@ -65,6 +65,11 @@ pub struct Contact {
     /// Latch face: the contact acts only while the tangential coordinate s = u_i . (r_j - r_i) is in
     /// [s_min, s_max], m; `None` for an unbounded surface.
     pub face: Option<(f64, f64)>,
+    /// Edge length of a latch face, m (0 = sharp edge): within `edge` of either face end the
+    /// contact forces are scaled by a smooth C1 ramp that reaches zero at the end, so that a point
+    /// sliding off the face sees its force vanish continuously (a sharp edge makes the force jump
+    /// from F_n to 0 and collapses the step size). Typ. 0.05 .. 0.2 mm (the radius of the edge).
+    pub edge: f64,
 }
 
 /// A contact evaluated at a configuration.
@@ -141,6 +146,38 @@ impl Contact {
         self.face.is_none_or(|(a, b)| s >= a && s <= b)
     }
 
+    /// Force scale of the face edge at tangential coordinate s (m): 1 on the face, 0 off it, and a
+    /// C1 smoothstep 3 x^2 - 2 x^3 of the distance x = d / `edge` to the nearer face end within
+    /// `edge` of it (dimensionless).
+    #[must_use]
+    pub fn face_factor(&self, s: f64) -> f64 {
+        let Some((a, b)) = self.face else {
+            return 1.0;
+        };
+        if s < a || s > b {
+            return 0.0;
+        }
+        if self.edge <= 0.0 {
+            return 1.0;
+        }
+        let x = ((s - a).min(b - s) / self.edge).min(1.0);
+        x * x * (3.0 - 2.0 * x)
+    }
+
+    /// Normal force F_n of the contact at (q, v), N (0 when apart or off the face), with the
+    /// approach speed `impact_speed` (m/s) of [`super::Topology::impact_speed`].
+    #[must_use]
+    pub fn force_at(&self, markers: &[Marker], q: &[f64], v: &[f64], impact_speed: f64) -> f64 {
+        let cs = self.state(markers, q, v);
+        let w = self.face_factor(cs.s);
+        if cs.gap.value >= 0.0 || w == 0.0 {
+            return 0.0;
+        }
+        let pm = PairMap::at(&markers[self.mi], &markers[self.mj], q, v);
+        let delta_dot = -cs.gap.rate(&pm.velocity());
+        w * self.normal_force(-cs.gap.value, delta_dot, impact_speed).0
+    }
+
     /// Normal force F_n (N, >= 0) and dF_n/d(delta), dF_n/d(delta_dot) for penetration delta (m) and
     /// its rate (m/s); `impact_speed` v- is the approach speed recorded when the contact began (m/s).
     #[must_use]
@@ -175,7 +212,8 @@ impl Contact {
         jac: Option<(usize, &mut [f64], &mut [f64])>,
     ) {
         let cs = self.state(markers, q, v);
-        if cs.gap.value >= 0.0 || !self.on_face(cs.s) {
+        let w = self.face_factor(cs.s);
+        if cs.gap.value >= 0.0 || w == 0.0 {
             return;
         }
         let (a, b) = (&markers[self.mi], &markers[self.mj]);
@@ -185,7 +223,9 @@ impl Contact {
         let vl = pm.velocity();
         let delta = -cs.gap.value;
         let delta_dot = -cs.gap.rate(&vl);
+        // the edge ramp scales the force; its s-derivative is left out of the tangents (residual exact)
         let (fnrm, dfd, dfdd) = self.normal_force(delta, delta_dot, impact_speed);
+        let (fnrm, dfd, dfdd) = (w * fnrm, w * dfd, w * dfdd);
         if fnrm == 0.0 {
             return;
         }
@@ -240,6 +280,7 @@ mod tests {
             friction: 0.0,
             friction_speed: 1e-3,
             face: None,
+            edge: 0.0,
         };
         let (f, dfd, dfdd) = c.normal_force(1e-4, 0.0, 1.0);
         assert!((f - 1e6 * 1e-6).abs() < 1e-12);

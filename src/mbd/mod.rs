@@ -40,6 +40,8 @@
 
 mod body;
 mod contact;
+mod coupling;
+mod equilibrium;
 mod error;
 mod force;
 mod integrator;
@@ -50,10 +52,12 @@ mod pair;
 mod problem;
 mod profile;
 mod run;
+mod settle;
 mod system;
 
 pub use body::{FlexNode, Marker, MarkerState, RigidBody};
 pub use contact::{Contact, ContactState, DampingModel, StopData, Surface};
+pub use equilibrium::{EquilibriumReport, static_equilibrium};
 pub use error::MbdError;
 pub use force::{ForceCallback, ForceElement};
 pub use integrator::{
@@ -64,4 +68,5 @@ pub use lu::Lu;
 pub use problem::{ConstraintEval, Direction, EventResponse, MbsProblem, Topology};
 pub use profile::Profile;
 pub use run::{Recorder, RunResult, run_model, run_model_file};
+pub use settle::{SETTLE_TOL, settle_text};
 pub use system::{Condition, EventSource, FlexPart, Switch, System};

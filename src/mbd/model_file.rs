@@ -168,9 +168,18 @@ pub struct FlexBodyEntry {
     /// Whether the geometric stiffness (centrifugal, preloads) is applied (default true).
     #[serde(default = "yes_geo")]
     pub geometric_stiffening: bool,
+    /// Build the body flexible (default true); `false` builds a rigid body with the beam's mass,
+    /// centre of mass and polar moment (the undeformed inertia of the flexible body) and its markers
+    /// at the same material points, so the same file runs both ways.
+    #[serde(default = "yes_geo")]
+    pub flexible: bool,
     /// Constant axial forces of the `preloads` cases, N (one per case; missing ones are zero).
     #[serde(default)]
     pub preload_forces: Vec<f64>,
+    /// Initial modal coordinates q_1..q_k (e.g. written by `flextrip settle`); empty = undeformed.
+    /// Used only when their count equals the body's retained modes.
+    #[serde(default)]
+    pub modal: Vec<f64>,
     /// Named markers at FE nodes.
     #[serde(default)]
     pub markers: BTreeMap<String, FlexMarkerSpec>,
@@ -263,6 +272,9 @@ pub enum Frame {
 pub enum ForceSpec {
     /// Translational spring-damper; tension = stiffness (L - free_length) + damping dL/dt + preload.
     Spring {
+        /// Optional unique name ([`System::force_index`]).
+        #[serde(default)]
+        name: Option<String>,
         /// Marker i.
         i: String,
         /// Marker j.
@@ -280,6 +292,9 @@ pub enum ForceSpec {
     },
     /// Rotational spring-damper on the relative angle of markers i and j.
     RotationalSpring {
+        /// Optional unique name ([`System::force_index`]).
+        #[serde(default)]
+        name: Option<String>,
         /// Marker i.
         i: String,
         /// Marker j.
@@ -298,6 +313,9 @@ pub enum ForceSpec {
     },
     /// Point force of magnitude f(t) (N) along `direction` at a marker.
     Force {
+        /// Optional unique name ([`System::force_index`]).
+        #[serde(default)]
+        name: Option<String>,
         /// Marker.
         marker: String,
         /// Direction (normalized on input).
@@ -310,6 +328,9 @@ pub enum ForceSpec {
     },
     /// Torque f(t) (N m) on a body.
     Torque {
+        /// Optional unique name ([`System::force_index`]).
+        #[serde(default)]
+        name: Option<String>,
         /// Body name.
         body: String,
         /// Torque f(t), N m.
@@ -377,6 +398,9 @@ pub struct ContactSpec {
     /// Latch face [s_min, s_max] along the surface, m.
     #[serde(default)]
     pub face: Option<[f64; 2]>,
+    /// Rounded face-end length over which the force ramps to zero, m (default 0: sharp edge).
+    #[serde(default)]
+    pub edge: f64,
 }
 
 /// A rigid stop with Newton's impact law.
@@ -397,6 +421,9 @@ pub struct StopSpec {
     /// Rebounds slower than this stay resting, m/s (default 1e-3).
     #[serde(default = "default_rest_speed")]
     pub rest_speed: f64,
+    /// Resting (an active constraint row) at t = 0 (default false: free).
+    #[serde(default)]
+    pub active: bool,
 }
 
 /// A coordinate name.
@@ -590,6 +617,53 @@ pub struct ModelFile {
     /// Output channels.
     #[serde(default)]
     pub outputs: Vec<OutputSpec>,
+    /// Current path for the Lorentz force (kept for the breaker coupling; the engine ignores it).
+    #[serde(default)]
+    pub conductor: Option<ConductorSpec>,
+}
+
+/// The current path of a breaker pole as filament polylines in the case frame at the closed state,
+/// m, each in the direction of the current (the `[conductor]` table; read by the breaker coupling,
+/// not by the engine).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConductorSpec {
+    /// Fixed path on the case: incoming terminal, the fixed-contact loop carrying the current in the
+    /// reverse direction under the arm, ending at the fixed contact point, m.
+    pub fixed: Vec<[f64; 2]>,
+    /// Moving contact arm from the contact point K to its root near the shaft pivot, m (it moves
+    /// with the arm).
+    pub arm: Vec<[f64; 2]>,
+    /// Flexible braid from the arm root to the outgoing terminal, fixed, m (empty: none).
+    #[serde(default)]
+    pub braid: Vec<[f64; 2]>,
+    /// Conductor radius of the regularized Biot-Savart kernel, m (typ. 1.5e-3).
+    pub radius: f64,
+}
+
+/// Options of [`ModelFile::build_with`].
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct BuildOptions {
+    /// Build every `[[flex_bodies]]` entry as a rigid body (except the names in `except`).
+    pub all_rigid: bool,
+    /// Bodies kept flexible under `all_rigid` (e.g. `["bimetal"]`, which must bend thermally).
+    pub except: Vec<String>,
+    /// Retained fixed-interface modes of every flexible beam body, overriding the file
+    /// (`flex.modes`); `None` keeps the file's choice.
+    pub modes: Option<usize>,
+}
+
+impl ForceSpec {
+    /// The optional name of the element.
+    #[must_use]
+    pub fn name(&self) -> Option<&str> {
+        match self {
+            ForceSpec::Spring { name, .. }
+            | ForceSpec::RotationalSpring { name, .. }
+            | ForceSpec::Force { name, .. }
+            | ForceSpec::Torque { name, .. } => name.as_deref(),
+        }
+    }
 }
 
 fn err(field: String, reason: impl Into<String>) -> MbdError {
@@ -638,8 +712,20 @@ impl ModelFile {
         Ok(m)
     }
 
-    /// Build the system, checking names and values.
+    /// Build the system, checking names and values (default [`BuildOptions`]: every body as the file
+    /// says).
     pub fn build(&self) -> Result<System, MbdError> {
+        self.build_with(&BuildOptions::default())
+    }
+
+    /// Whether flexible-body entry `b` is built flexible under `opt`.
+    #[must_use]
+    pub fn is_flexible(&self, b: &FlexBodyEntry, opt: &BuildOptions) -> bool {
+        b.flexible && (!opt.all_rigid || opt.except.contains(&b.spec.name))
+    }
+
+    /// Build the system with options: flexible bodies made rigid, mode counts overridden.
+    pub fn build_with(&self, opt: &BuildOptions) -> Result<System, MbdError> {
         let mut sys = System::new(Vec2::new(self.gravity[0], self.gravity[1]));
         for (name, m) in &self.ground.markers {
             let (p, a) = m.parts();
@@ -687,10 +773,62 @@ impl ModelFile {
                 return Err(err(f(key), "unknown field"));
             }
             let base = self.base_dir.clone().unwrap_or_default();
-            let reduced = b
-                .spec
+            let mut spec = b.spec.clone();
+            if let (Some(n), None) = (opt.modes, &spec.superelement) {
+                spec.modes = Some(n);
+                spec.cutoff_hz = None;
+            }
+            let reduced = spec
                 .build(&base)
                 .map_err(|e| err(f("spec"), e.to_string()))?;
+            let node_of = |m: &FlexMarkerSpec| match m {
+                FlexMarkerSpec::Node(n) => (*n, 0.0),
+                FlexMarkerSpec::Full { node, angle } => (*node, *angle),
+            };
+            if !self.is_flexible(b, opt) {
+                // rigid body with the undeformed inertia of the flexible one: centre of mass
+                // c = s0 / m in the body frame, centroidal moment J0 - m |c|^2
+                let inv = &reduced.invariants;
+                let c = inv.first_moment / inv.mass;
+                let j_c = inv.polar_moment - inv.mass * c.norm_squared();
+                let a = crate::math::rot(b.angle);
+                let com = Vec2::new(b.position[0], b.position[1]) + a * c;
+                let vel =
+                    Vec2::new(b.velocity[0], b.velocity[1]) + crate::math::perp(a * c) * b.omega;
+                let id = sys.add_body(
+                    RigidBody {
+                        name: name.clone(),
+                        mass: inv.mass,
+                        inertia: positive(f("inertia"), j_c)?,
+                    },
+                    [com.x, com.y, b.angle],
+                    [vel.x, vel.y, b.omega],
+                );
+                sys.set_frame_offset(id, c);
+                for (mname, m) in &b.markers {
+                    let (node, angle) = node_of(m);
+                    let shape = reduced.nodes.get(node).ok_or_else(|| {
+                        err(
+                            f(&format!("markers.{mname}")),
+                            format!("node {node} out of range ({} nodes)", reduced.nodes.len()),
+                        )
+                    })?;
+                    sys.add_marker(
+                        Some(id),
+                        shape.position - c,
+                        angle,
+                        &format!("{name}/{mname}"),
+                    );
+                }
+                continue;
+            }
+            let beam = match &spec.superelement {
+                None => Some(
+                    spec.beam_model()
+                        .map_err(|e| err(f("spec"), e.to_string()))?,
+                ),
+                Some(_) => None,
+            };
             let id = sys.add_flex_body(
                 reduced,
                 [b.position[0], b.position[1], b.angle],
@@ -698,11 +836,16 @@ impl ModelFile {
                 b.geometric_stiffening,
                 b.preload_forces.clone(),
             );
+            if let Some(beam) = beam {
+                sys.set_beam_model(id, beam)?;
+            }
+            let k = sys.flex_part(id).map_or(0, |p| p.reduced.mode_count());
+            if b.modal.len() == k {
+                let d = sys.body_dof(id) + 3;
+                sys.q0[d..d + k].copy_from_slice(&b.modal);
+            }
             for (mname, m) in &b.markers {
-                let (node, angle) = match m {
-                    FlexMarkerSpec::Node(n) => (*n, 0.0),
-                    FlexMarkerSpec::Full { node, angle } => (*node, *angle),
-                };
+                let (node, angle) = node_of(m);
                 sys.add_flex_marker(id, node, angle, &format!("{name}/{mname}"))
                     .map_err(|e| err(f(&format!("markers.{mname}")), e.to_string()))?;
             }
@@ -775,6 +918,7 @@ impl ModelFile {
                     damping,
                     free_length,
                     preload,
+                    ..
                 } => ForceElement::Spring {
                     mi: marker(&sys, f("i"), i)?,
                     mj: marker(&sys, f("j"), j)?,
@@ -790,6 +934,7 @@ impl ModelFile {
                     damping,
                     free_angle,
                     preload,
+                    ..
                 } => ForceElement::RotationalSpring {
                     mi: marker(&sys, f("i"), i)?,
                     mj: marker(&sys, f("j"), j)?,
@@ -803,6 +948,7 @@ impl ModelFile {
                     direction,
                     frame,
                     profile,
+                    ..
                 } => {
                     profile.validate().map_err(|r| err(f("profile"), r))?;
                     let d = Vec2::new(direction[0], direction[1]);
@@ -817,7 +963,9 @@ impl ModelFile {
                         profile: profile.clone(),
                     }
                 }
-                ForceSpec::Torque { body: b, profile } => {
+                ForceSpec::Torque {
+                    body: b, profile, ..
+                } => {
                     profile.validate().map_err(|r| err(f("profile"), r))?;
                     ForceElement::Torque {
                         body: body(&sys, f("body"), b)?,
@@ -825,7 +973,15 @@ impl ModelFile {
                     }
                 }
             };
-            sys.add_force(fe);
+            match fs.name() {
+                Some(n) if sys.force_index(n).is_some() => {
+                    return Err(err(f("name"), format!("duplicate force name `{n}`")));
+                }
+                Some(n) => {
+                    sys.add_named_force(n, fe);
+                }
+                None => sys.add_force(fe),
+            }
         }
         for (k, c) in self.contacts.iter().enumerate() {
             let f = |s: &str| format!("contacts[{k}].{s}");
@@ -857,6 +1013,7 @@ impl ModelFile {
                 friction: c.friction,
                 friction_speed: positive(f("friction_speed"), c.friction_speed)?,
                 face: c.face.map(|[a, b]| (a, b)),
+                edge: c.edge,
             });
         }
         for (k, s) in self.stops.iter().enumerate() {
@@ -866,7 +1023,9 @@ impl ModelFile {
                 return Err(err(f("restitution"), "must lie in [0, 1]"));
             }
             let (mi, mj) = (marker(&sys, f("i"), &s.i)?, marker(&sys, f("j"), &s.j)?);
-            sys.add_stop(&s.name, mi, mj, s.clearance, s.restitution, s.rest_speed);
+            let id = sys.add_stop(&s.name, mi, mj, s.clearance, s.restitution, s.rest_speed);
+            let c = sys.stops[id].constraint;
+            sys.constraints[c].active = s.active;
         }
         for (k, s) in self.switches.iter().enumerate() {
             let f = |x: &str| format!("switches[{k}].{x}");

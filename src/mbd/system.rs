@@ -34,6 +34,12 @@ pub struct FlexPart {
     pub geometric_stiffening: bool,
     /// Constant axial forces of the body's preload cases, N (missing ones are zero).
     pub preload_forces: Vec<f64>,
+    /// The beam model the body was reduced from (`None` for a superelement): point loads between
+    /// nodes are interpolated on its elements ([`System::add_body_point_load`]).
+    pub beam: Option<crate::flex::BeamModel>,
+    /// Generalized force of a unit uniform thermal curvature (1/m) on every element, projected on
+    /// the body's modes ([`System::thermal_curvature_force`]); `None` without a beam model.
+    pub unit_curvature: Option<crate::flex::ProjectedLoad>,
     work: RefCell<FlexWork>,
 }
 
@@ -141,6 +147,8 @@ pub struct System {
     /// Initial velocities (m/s, rad/s).
     pub v0: Vec<f64>,
     callbacks: Vec<Box<dyn ForceCallback>>,
+    pub(super) force_names: Vec<Option<String>>,
+    pub(super) frame_offset: Vec<Vec2>,
     body_dofs: Vec<usize>,
     flex_of: Vec<Option<usize>>,
     nq: usize,
@@ -167,6 +175,8 @@ impl System {
             q0: Vec::new(),
             v0: Vec::new(),
             callbacks: Vec::new(),
+            force_names: Vec::new(),
+            frame_offset: Vec::new(),
             body_dofs: Vec::new(),
             flex_of: Vec::new(),
             nq: 0,
@@ -180,6 +190,7 @@ impl System {
     /// Add a body with initial coordinates (x, y, theta) (m, rad) and velocities; returns its index.
     pub fn add_body(&mut self, body: RigidBody, q0: [f64; 3], v0: [f64; 3]) -> usize {
         self.bodies.push(body);
+        self.frame_offset.push(Vec2::zeros());
         self.q0.extend_from_slice(&q0);
         self.v0.extend_from_slice(&v0);
         self.body_dofs.push(self.nq);
@@ -205,6 +216,7 @@ impl System {
             mass: reduced.invariants.mass,
             inertia: reduced.invariants.polar_moment,
         });
+        self.frame_offset.push(Vec2::zeros());
         self.q0.extend_from_slice(&q0);
         self.q0.extend(std::iter::repeat_n(0.0, k));
         self.v0.extend_from_slice(&v0);
@@ -218,6 +230,8 @@ impl System {
             reduced,
             geometric_stiffening,
             preload_forces,
+            beam: None,
+            unit_curvature: None,
             work: RefCell::new(FlexWork {
                 m: DMat::zeros(n, n),
                 kg: DMat::zeros(k, k),
@@ -312,9 +326,18 @@ impl System {
         self.constraints.len() - 1
     }
 
-    /// Add a force element.
+    /// Add an unnamed force element.
     pub fn add_force(&mut self, f: ForceElement) {
         self.forces.push(f);
+        self.force_names.push(None);
+    }
+
+    /// Add a force element named `name` (find it again with [`System::force_index`]); returns its
+    /// index in [`System::forces`].
+    pub fn add_named_force(&mut self, name: &str, f: ForceElement) -> usize {
+        self.forces.push(f);
+        self.force_names.push(Some(name.to_string()));
+        self.forces.len() - 1
     }
 
     /// Add a compliant contact; returns its index.
