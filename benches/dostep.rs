@@ -6,7 +6,7 @@ use flextrip::cosim::Simulation;
 use std::hint::black_box;
 
 fn ready() -> Simulation {
-    let mut s = Simulation::new();
+    let mut s = Simulation::new(flextrip::cosim::load_model(None).unwrap().0).unwrap();
     s.setup_experiment(0.0, None).unwrap();
     s.enter_initialization();
     s.exit_initialization().unwrap();

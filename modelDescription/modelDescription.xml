@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FlexTrip" guid="{93b17d2c-ecb7-9670-5ff2-fe6ef91932b1}" description="Trip mechanism of a 160 A moulded-case circuit breaker pole: electro-thermal-magnetic release physics, current in, forces, temperatures, voltage and trip state out" version="0.1.0" generationTool="flextrip 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FlexTrip" guid="{5fd279ac-a252-10aa-847f-0814647a9204}" description="Trip mechanism of a 160 A moulded-case circuit breaker pole: electro-thermal-magnetic release physics, current in, forces, temperatures, voltage and trip state out" version="0.1.0" generationTool="flextrip 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FlexTrip" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="A">
@@ -9,6 +9,9 @@
     <Unit name="A2.s">
       <BaseUnit s="1" A="2"/>
       <DisplayUnit name="kA2.s" factor="0.000001" offset="0"/>
+    </Unit>
+    <Unit name="J">
+      <BaseUnit kg="1" m="2" s="-2"/>
     </Unit>
     <Unit name="J/K">
       <BaseUnit kg="1" m="2" s="-2" K="-1"/>
@@ -21,12 +24,21 @@
       <BaseUnit m="1"/>
       <DisplayUnit name="mm" factor="1000" offset="0"/>
     </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
     <Unit name="m2">
       <BaseUnit m="2"/>
       <DisplayUnit name="mm2" factor="1000000" offset="0"/>
     </Unit>
     <Unit name="N">
       <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
     </Unit>
     <Unit name="Ohm">
       <BaseUnit kg="1" m="2" s="-3" A="-2"/>
@@ -39,6 +51,10 @@
       <BaseUnit kg="1" m="-1" s="-2"/>
       <DisplayUnit name="N/mm2" factor="0.000001" offset="0"/>
     </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232" offset="0"/>
+    </Unit>
     <Unit name="s">
       <BaseUnit s="1"/>
       <DisplayUnit name="ms" factor="1000" offset="0"/>
@@ -49,6 +65,9 @@
     <Unit name="V">
       <BaseUnit kg="1" m="2" s="-3" A="-1"/>
     </Unit>
+    <Unit name="V/m">
+      <BaseUnit kg="1" m="1" s="-3" A="-1"/>
+    </Unit>
     <Unit name="W/K">
       <BaseUnit kg="1" m="2" s="-3" K="-1"/>
     </Unit>
@@ -57,11 +76,20 @@
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
+    <SimpleType name="Acceleration">
+      <Real quantity="Acceleration" unit="m/s2"/>
+    </SimpleType>
+    <SimpleType name="Angle">
+      <Real quantity="Angle" unit="rad" displayUnit="deg"/>
+    </SimpleType>
     <SimpleType name="ElectricCurrent">
       <Real quantity="ElectricCurrent" unit="A"/>
     </SimpleType>
     <SimpleType name="ElectricPotential">
       <Real quantity="ElectricPotential" unit="V"/>
+    </SimpleType>
+    <SimpleType name="Energy">
+      <Real quantity="Energy" unit="J"/>
     </SimpleType>
     <SimpleType name="Force">
       <Real quantity="Force" unit="N"/>
@@ -78,6 +106,12 @@
     <SimpleType name="Time">
       <Real quantity="Time" unit="s"/>
     </SimpleType>
+    <SimpleType name="Torque">
+      <Real quantity="Torque" unit="N.m"/>
+    </SimpleType>
+    <SimpleType name="Velocity">
+      <Real quantity="Velocity" unit="m/s"/>
+    </SimpleType>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Latch release, trips and other discrete events"/>
@@ -92,16 +126,22 @@
     <ScalarVariable name="current" valueReference="1" description="Instantaneous pole current (AC or DC, either sign)" causality="input" variability="continuous">
       <Real declaredType="ElectricCurrent" unit="A" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="force.holm" valueReference="101" description="Holm constriction repulsion at the closed contacts, Eq. (15)" causality="output" variability="continuous">
+    <ScalarVariable name="force.holm" valueReference="101" description="Holm constriction repulsion at the closed contacts, Eq. (15), with the contact force F_K of the mechanism (0 when apart)" causality="output" variability="continuous">
       <Real declaredType="Force" unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="force.electromagnet" valueReference="102" description="Armature pull of the magnetic release at its rest gap, Eq. (10)" causality="output" variability="continuous">
+    <ScalarVariable name="force.electromagnet" valueReference="102" description="Armature pull of the magnetic release at the armature's present air gap, Eq. (10)" causality="output" variability="continuous">
       <Real declaredType="Force" unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="force.bimetal" valueReference="103" description="Push of the thermobimetal on the trip bar, Eq. (11) against the calibrated gap" causality="output" variability="continuous">
+    <ScalarVariable name="force.bimetal" valueReference="103" description="Push of the thermobimetal tip on the trip bar (contact force of the bent cantilever, Eq. (11))" causality="output" variability="continuous">
       <Real declaredType="Force" unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="voltage" valueReference="201" description="Voltage across the pole: i (R_path + R_contact + R_bimetal) while closed" causality="output" variability="continuous">
+    <ScalarVariable name="force.lorentz" valueReference="104" description="Loop (Lorentz) repulsion on the moving contact, Eq. (16), Biot-Savart over the conductor path, referred to K (torque about the pivot / r_K)" causality="output" variability="continuous">
+      <Real declaredType="Force" unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="force.electrodynamic" valueReference="105" description="F_ed = F_Holm + F_Lorentz, Eq. (14), at K" causality="output" variability="continuous">
+      <Real declaredType="Force" unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="voltage" valueReference="201" description="Voltage across the pole: i (R_path + R_contact + R_bimetal) while closed, arc voltage + path drop while arcing, i R_open when open" causality="output" variability="continuous">
       <Real declaredType="ElectricPotential" unit="V"/>
     </ScalarVariable>
     <ScalarVariable name="resistance" valueReference="202" description="Equivalent pole resistance u/i (for implicit coupling by the master)" causality="output" variability="continuous">
@@ -131,14 +171,50 @@
     <ScalarVariable name="trip.time" valueReference="403" description="Time of latch release; -1 before" causality="output" variability="discrete">
       <Real declaredType="Time" unit="s"/>
     </ScalarVariable>
-    <ScalarVariable name="trip.cause" valueReference="404" description="0 none, 1 magnetic, 2 thermal, 3 electrodynamic blow-open only" causality="output" variability="discrete">
+    <ScalarVariable name="trip.cause" valueReference="404" description="0 none, 1 magnetic, 2 thermal, 3 electrodynamic blow-open only (contacts blown open, latch holding)" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="solver.steps" valueReference="501" description="Accepted internal steps since the start" causality="output" variability="discrete">
+    <ScalarVariable name="solver.steps" valueReference="501" description="Accepted internal steps since the start (thermal network and mechanism)" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="solver.rejected" valueReference="502" description="Rejected internal steps since the start" causality="output" variability="discrete">
+    <ScalarVariable name="solver.rejected" valueReference="502" description="Rejected internal steps since the start (thermal network and mechanism)" causality="output" variability="discrete">
       <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="solver.newton_iterations" valueReference="503" description="Newton iterations of the mechanism integrator since the start" causality="output" variability="discrete">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="contact.angle" valueReference="601" description="Opening angle theta_K of the moving contact about its pivot, 0 = closed" causality="output" variability="continuous">
+      <Real declaredType="Angle" unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="contact.gap" valueReference="602" description="Distance between the contact surfaces, 0 while touching" causality="output" variability="continuous">
+      <Real declaredType="Length" unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <ScalarVariable name="contact.displacement" valueReference="603" description="Displacement S_K of the contact point K from its closed position" causality="output" variability="continuous">
+      <Real declaredType="Length" unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <ScalarVariable name="contact.velocity" valueReference="604" description="Speed v_K of the contact point K" causality="output" variability="continuous">
+      <Real declaredType="Velocity" unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="contact.acceleration" valueReference="605" description="Magnitude of the acceleration a_K of the contact point K" causality="output" variability="continuous">
+      <Real declaredType="Acceleration" unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="contact.torque" valueReference="606" description="Torque M_K of the electrodynamic force on the moving contact about its pivot" causality="output" variability="continuous">
+      <Real declaredType="Torque" unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="contact.force" valueReference="607" description="Contact pressure force F_K between fixed and moving contact (0 when apart)" causality="output" variability="continuous">
+      <Real declaredType="Force" unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="flex.tip_deflection" valueReference="610" description="Elastic deflection of the contact point K normal to the moving contact arm (0 in rigid mode)" causality="output" variability="continuous">
+      <Real declaredType="Length" unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <ScalarVariable name="arc.active" valueReference="701" description="An arc burns between the contacts" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="arc.energy" valueReference="702" description="Arc energy: integral of u i while arcing" causality="output" variability="continuous">
+      <Real declaredType="Energy" unit="J"/>
+    </ScalarVariable>
+    <ScalarVariable name="arc.duration" valueReference="703" description="Total arcing time so far" causality="output" variability="continuous">
+      <Real declaredType="Time" unit="s"/>
     </ScalarVariable>
     <ScalarVariable name="rated_current" valueReference="1001" description="Rated current In" causality="parameter" variability="fixed">
       <Real declaredType="ElectricCurrent" unit="A" start="160"/>
@@ -157,9 +233,6 @@
     </ScalarVariable>
     <ScalarVariable name="calibration.steady_trip_ratio" valueReference="1006" description="Multiple of Ir at which the bimetal releases in steady state at the calibration temperature" causality="parameter" variability="fixed">
       <Real min="1.05" max="1.3" start="1.175"/>
-    </ScalarVariable>
-    <ScalarVariable name="contact.force" valueReference="1010" description="Contact force F_K of the closed contacts (paper: 19 N)" causality="parameter" variability="fixed">
-      <Real declaredType="Force" unit="N" start="19"/>
     </ScalarVariable>
     <ScalarVariable name="contact.xi" valueReference="1011" description="Contact coefficient xi of Eq. (15) (paper: 0.46)" causality="parameter" variability="fixed">
       <Real min="0.05" max="1" start="0.46"/>
@@ -185,9 +258,6 @@
     <ScalarVariable name="resistance.tempco" valueReference="1022" description="Temperature coefficient of path and bimetal resistance" causality="parameter" variability="fixed">
       <Real unit="1/K" min="0" max="0.01" start="0.0039"/>
     </ScalarVariable>
-    <ScalarVariable name="bimetal.length" valueReference="1030" description="Free length l of the bimetal strip" causality="parameter" variability="fixed">
-      <Real declaredType="Length" unit="m" displayUnit="mm" start="0.04"/>
-    </ScalarVariable>
     <ScalarVariable name="bimetal.width" valueReference="1031" description="Width b of the bimetal strip" causality="parameter" variability="fixed">
       <Real declaredType="Length" unit="m" displayUnit="mm" start="0.01"/>
     </ScalarVariable>
@@ -203,8 +273,11 @@
     <ScalarVariable name="bimetal.flat_temperature" valueReference="1035" description="Temperature at which the strip is flat" causality="parameter" variability="fixed">
       <Real declaredType="Temperature" unit="K" displayUnit="degC" min="173.15" max="473.15" start="293.15"/>
     </ScalarVariable>
-    <ScalarVariable name="latch.release_force" valueReference="1040" description="Load at the trip bar that releases the latch" causality="parameter" variability="fixed">
+    <ScalarVariable name="latch.release_force" valueReference="1040" description="Bimetal push at which the mechanism releases the latch in quasi-static creep (a property of the mechanism model, used by the thermal calibration)" causality="parameter" variability="fixed">
       <Real declaredType="Force" unit="N" start="2.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="latch.release_travel" valueReference="1041" description="Travel of the bimetal tip from first touch of the trip bar to latch release (a property of the mechanism model, used by the thermal calibration)" causality="parameter" variability="fixed">
+      <Real declaredType="Length" unit="m" displayUnit="mm" min="0" max="0.01" start="0.0003"/>
     </ScalarVariable>
     <ScalarVariable name="magnet.turns" valueReference="1050" description="Turns of the release winding (1: the busbar passes once)" causality="parameter" variability="fixed">
       <Real min="1" max="100" start="1"/>
@@ -220,9 +293,6 @@
     </ScalarVariable>
     <ScalarVariable name="magnet.saturation" valueReference="1054" description="Saturation polarisation of the iron" causality="parameter" variability="fixed">
       <Real unit="T" start="1.8"/>
-    </ScalarVariable>
-    <ScalarVariable name="armature.gap" valueReference="1055" description="Each of the two armature air gaps at rest" causality="parameter" variability="fixed">
-      <Real declaredType="Length" unit="m" displayUnit="mm" start="0.0025"/>
     </ScalarVariable>
     <ScalarVariable name="thermal.capacity.conductor" valueReference="1060" description="Heat capacity of the conductor node" causality="parameter" variability="fixed">
       <Real unit="J/K" start="280"/>
@@ -257,6 +327,39 @@
     <ScalarVariable name="thermal.to_ambient.handle" valueReference="1076" description="Conductance handle to ambient" causality="parameter" variability="fixed">
       <Real unit="W/K" min="0" max="1000" start="0.04"/>
     </ScalarVariable>
+    <ScalarVariable name="flexible" valueReference="1100" description="Flexible bodies as in the mechanism model (true: the paper's 'considering structure flexibility'); false makes every body rigid except the bimetal" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="flex.modes" valueReference="1101" description="Retained fixed-interface (Craig-Bampton) modes per flexible body" causality="parameter" variability="fixed">
+      <Integer start="4"/>
+    </ScalarVariable>
+    <ScalarVariable name="solver.rtol" valueReference="1102" description="Relative tolerance of the mechanism integrator's error control" causality="parameter" variability="fixed">
+      <Real min="0.0000000001" max="0.01" start="0.000001"/>
+    </ScalarVariable>
+    <ScalarVariable name="solver.rho_inf" valueReference="1103" description="Spectral radius at infinity of the generalized-alpha integrator (1: no numerical damping)" causality="parameter" variability="fixed">
+      <Real min="0" max="1" start="0.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="arc.electrode_voltage" valueReference="1110" description="Sum of anode and cathode falls at the contact roots (DESIGN 5.6: 20 V)" causality="parameter" variability="fixed">
+      <Real declaredType="ElectricPotential" unit="V" min="0" max="200" start="20"/>
+    </ScalarVariable>
+    <ScalarVariable name="arc.column_field" valueReference="1111" description="Field strength of the arc column" causality="parameter" variability="fixed">
+      <Real unit="V/m" min="0" max="100000" start="1500"/>
+    </ScalarVariable>
+    <ScalarVariable name="arc.plate_voltage" valueReference="1112" description="Voltage added by each splitter-plate gap (DESIGN 5.6: 25 V)" causality="parameter" variability="fixed">
+      <Real declaredType="ElectricPotential" unit="V" min="0" max="200" start="25"/>
+    </ScalarVariable>
+    <ScalarVariable name="arc.plates" valueReference="1113" description="Number of splitter-plate gaps the arc is divided into (DESIGN 5.6: 10-12)" causality="parameter" variability="fixed">
+      <Integer start="12"/>
+    </ScalarVariable>
+    <ScalarVariable name="arc.time_constant" valueReference="1114" description="Time constant of the first-order lag of the arc voltage" causality="parameter" variability="fixed">
+      <Real declaredType="Time" unit="s" min="0.0000001" max="0.01" start="0.00005"/>
+    </ScalarVariable>
+    <ScalarVariable name="arc.min_gap" valueReference="1115" description="Minimum contact gap for extinction at a current zero" causality="parameter" variability="fixed">
+      <Real declaredType="Length" unit="m" displayUnit="mm" min="0" max="0.05" start="0.002"/>
+    </ScalarVariable>
+    <ScalarVariable name="arc.min_current" valueReference="1116" description="Minimum arc current: no arc below it, re-strike above it through an open pole" causality="parameter" variability="fixed">
+      <Real declaredType="ElectricCurrent" unit="A" min="0.001" max="100" start="0.5"/>
+    </ScalarVariable>
     <ScalarVariable name="calibration.tripbar_gap" valueReference="2001" description="Dial gap between bimetal tip and trip bar, calibrated from Ir" causality="calculatedParameter" variability="fixed">
       <Real declaredType="Length" unit="m" displayUnit="mm"/>
     </ScalarVariable>
@@ -269,6 +372,18 @@
     <ScalarVariable name="calibration.bimetal_trip_temperature" valueReference="2004" description="Bimetal temperature at which the thermal release acts" causality="calculatedParameter" variability="fixed">
       <Real declaredType="Temperature" unit="K" displayUnit="degC"/>
     </ScalarVariable>
+    <ScalarVariable name="calibration.contact_force" valueReference="2005" description="Contact force F_K of the closed mechanism without current (contact-spring over-travel; paper: 19 N)" causality="calculatedParameter" variability="fixed">
+      <Real declaredType="Force" unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="bimetal.length" valueReference="2006" description="Free length l of the bimetal strip (geometry of the mechanism model)" causality="calculatedParameter" variability="fixed">
+      <Real declaredType="Length" unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <ScalarVariable name="armature.gap" valueReference="2007" description="Each of the two armature air gaps at rest (geometry of the mechanism model)" causality="calculatedParameter" variability="fixed">
+      <Real declaredType="Length" unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <ScalarVariable name="calibration.blow_open_current" valueReference="2008" description="Current above which the electrodynamic force reaches half the closed contact force and the mechanism is integrated" causality="calculatedParameter" variability="fixed">
+      <Real declaredType="ElectricCurrent" unit="A"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -276,9 +391,9 @@
       <Unknown index="3" dependencies="1" dependenciesKind="dependent"/>
       <Unknown index="4" dependencies="" dependenciesKind=""/>
       <Unknown index="5" dependencies="1" dependenciesKind="dependent"/>
-      <Unknown index="6" dependencies="" dependenciesKind=""/>
-      <Unknown index="7" dependencies="" dependenciesKind=""/>
-      <Unknown index="8" dependencies="" dependenciesKind=""/>
+      <Unknown index="6" dependencies="1" dependenciesKind="dependent"/>
+      <Unknown index="7" dependencies="1" dependenciesKind="dependent"/>
+      <Unknown index="8" dependencies="1" dependenciesKind="dependent"/>
       <Unknown index="9" dependencies="" dependenciesKind=""/>
       <Unknown index="10" dependencies="" dependenciesKind=""/>
       <Unknown index="11" dependencies="" dependenciesKind=""/>
@@ -288,6 +403,20 @@
       <Unknown index="15" dependencies="" dependenciesKind=""/>
       <Unknown index="16" dependencies="" dependenciesKind=""/>
       <Unknown index="17" dependencies="" dependenciesKind=""/>
+      <Unknown index="18" dependencies="" dependenciesKind=""/>
+      <Unknown index="19" dependencies="" dependenciesKind=""/>
+      <Unknown index="20" dependencies="" dependenciesKind=""/>
+      <Unknown index="21" dependencies="" dependenciesKind=""/>
+      <Unknown index="22" dependencies="" dependenciesKind=""/>
+      <Unknown index="23" dependencies="" dependenciesKind=""/>
+      <Unknown index="24" dependencies="" dependenciesKind=""/>
+      <Unknown index="25" dependencies="" dependenciesKind=""/>
+      <Unknown index="26" dependencies="1" dependenciesKind="dependent"/>
+      <Unknown index="27" dependencies="1" dependenciesKind="dependent"/>
+      <Unknown index="28" dependencies="" dependenciesKind=""/>
+      <Unknown index="29" dependencies="" dependenciesKind=""/>
+      <Unknown index="30" dependencies="" dependenciesKind=""/>
+      <Unknown index="31" dependencies="" dependenciesKind=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="2"/>
@@ -306,10 +435,28 @@
       <Unknown index="15"/>
       <Unknown index="16"/>
       <Unknown index="17"/>
-      <Unknown index="57"/>
-      <Unknown index="58"/>
-      <Unknown index="59"/>
-      <Unknown index="60"/>
+      <Unknown index="18"/>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+      <Unknown index="24"/>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
+      <Unknown index="86"/>
+      <Unknown index="87"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

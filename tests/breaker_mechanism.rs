@@ -1,4 +1,4 @@
-//! The default 160 A MCCB trip mechanism of `fmu/resources/mccb.toml` (issue 5, DESIGN 5.1), rigid bodies:
+//! The first rigid MCCB trip mechanism (`tests/models/mechanism_v1.toml`, issue 5, DESIGN 5.1), rigid bodies:
 //! static closed state (contact force 19 N, nothing moves before the trip), latch release by the trip
 //! switch at 1 ms, then contact separation, full opening at the open stop, contact tip speed, opening
 //! angle and contact gap inside the DESIGN 5.1 ranges.
@@ -12,7 +12,10 @@ const DT: f64 = 2e-6;
 
 #[test]
 fn mccb_trip_mechanism_opens_inside_the_design_ranges() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/fmu/resources/mccb.toml");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/models/mechanism_v1.toml"
+    );
     let model = ModelFile::load(path).unwrap();
     let mut sys = model.build().unwrap();
     let arm = sys.body_index("arm").unwrap();

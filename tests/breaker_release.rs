@@ -1,8 +1,16 @@
-//! The quasi-static release of the breaker model against the IEC 60947-2 conventional currents and the
-//! time-current bands of the issue, directly on the Rust model (the fmpy tests repeat this through the
-//! packaged FMU).
+//! The release of the breaker through its mechanism against the IEC 60947-2 conventional currents and
+//! the time-current bands of the issue, directly on the Rust model (the fmpy tests repeat this through
+//! the packaged FMU).
 
 use flextrip::breaker::{Breaker, Params, TripCause};
+use flextrip::mbd::model_file::ModelFile;
+
+fn model() -> ModelFile {
+    let path = std::env::var("FLEXTRIP_MODEL").unwrap_or_else(|_| {
+        concat!(env!("CARGO_MANIFEST_DIR"), "/fmu/resources/mccb.toml").to_string()
+    });
+    ModelFile::load(&path).unwrap()
+}
 
 /// Runs a constant current `i` (A) for at most `t_max` s in `dt` steps; returns the trip time if any.
 fn run_dc(b: &mut Breaker, t0: f64, i: f64, t_max: f64, dt: f64) -> Option<f64> {
@@ -22,7 +30,7 @@ fn run_dc(b: &mut Breaker, t0: f64, i: f64, t_max: f64, dt: f64) -> Option<f64> 
 fn conventional_non_tripping_and_tripping_currents() {
     let p = Params::default();
     let ir = p.ir();
-    let mut b = Breaker::new(p).unwrap();
+    let mut b = Breaker::new(p, &model()).unwrap();
     assert_eq!(
         run_dc(&mut b, 0.0, 1.05 * ir, 7200.0, 1.0),
         None,
@@ -38,7 +46,7 @@ fn trip_times_lie_in_manufacturer_like_bands() {
     for (x, lo, hi) in [(2.0, 60.0, 200.0), (3.0, 25.0, 110.0), (6.0, 5.0, 20.0)] {
         let p = Params::default();
         let ir = p.ir();
-        let mut b = Breaker::new(p).unwrap();
+        let mut b = Breaker::new(p, &model()).unwrap();
         let t = run_dc(&mut b, 0.0, x * ir, 600.0, 0.1).expect("must trip");
         println!("{x} Ir: {t:.2} s");
         assert!(
@@ -55,7 +63,7 @@ fn trip_time_does_not_depend_on_the_step_size() {
         .map(|&dt| {
             let p = Params::default();
             let ir = p.ir();
-            let mut b = Breaker::new(p).unwrap();
+            let mut b = Breaker::new(p, &model()).unwrap();
             run_dc(&mut b, 0.0, 3.0 * ir, 600.0, dt).unwrap()
         })
         .collect();
@@ -71,7 +79,7 @@ fn instantaneous_release_at_1_2_ii_but_not_at_0_8_ii() {
     for (x, trips) in [(0.8, false), (1.2, true)] {
         let p = Params::default();
         let ii = p.ii();
-        let mut b = Breaker::new(p).unwrap();
+        let mut b = Breaker::new(p, &model()).unwrap();
         let (mut t, dt) = (0.0, 1e-4);
         while t < 0.2 - 1e-12 && !b.state.tripped {
             // 50 Hz sine of rms x Ii, linear between samples through the input derivative
@@ -99,7 +107,7 @@ fn hotter_ambient_trips_sooner() {
             ..Params::default()
         };
         let ir = p.ir();
-        let mut b = Breaker::new(p).unwrap();
+        let mut b = Breaker::new(p, &model()).unwrap();
         run_dc(&mut b, 0.0, 1.3 * ir, 7200.0, 1.0).unwrap()
     };
     let (t40, t50) = (trip(313.15), trip(323.15));

@@ -15,6 +15,7 @@ const L: f64 = 0.04;
 const EI: f64 = 1.7e11 * 2.8125e-12;
 
 /// A constant generalized force.
+#[derive(Clone)]
 struct Constant(Vec<f64>);
 
 impl ForceCallback for Constant {

@@ -1,7 +1,9 @@
 //! The `flextrip` command-line tool.
 //!
 //! ```text
-//! flextrip package [--lib PATH] [--out PATH]   build fmu/FlexTrip.fmu from the release library
+//! flextrip package [--lib PATH] [--out PATH] [--plots DIR]
+//!                                              build fmu/FlexTrip.fmu from the release library (with
+//!                                              the figures listed in DIR/plots.json in documentation/)
 //! flextrip describe [--xml]                    print the variable table (or modelDescription.xml)
 //! flextrip modes MODEL                         Craig-Bampton frequencies of each flexible body beside
 //!                                              the full-FE ones
@@ -17,7 +19,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 const USAGE: &str = "usage:
-  flextrip package [--lib target/release/libflextrip.so] [--out fmu/FlexTrip.fmu]
+  flextrip package [--lib target/release/libflextrip.so] [--out fmu/FlexTrip.fmu] [--plots DIR]
   flextrip describe [--xml]
   flextrip modes MODEL
   flextrip simulate MODEL.toml --t-end SECONDS --out FILE.csv
@@ -35,7 +37,7 @@ fn option(args: &[String], name: &str, default: &str) -> Result<PathBuf, String>
 
 fn package(args: &[String]) -> Result<(), String> {
     for a in args.iter().filter(|a| a.starts_with("--")) {
-        if a != "--lib" && a != "--out" {
+        if a != "--lib" && a != "--out" && a != "--plots" {
             return Err(format!("unknown option {a}"));
         }
     }
@@ -43,6 +45,10 @@ fn package(args: &[String]) -> Result<(), String> {
         library: option(args, "--lib", "target/release/libflextrip.so")?,
         resources: PathBuf::from("fmu/resources"),
         documentation: PathBuf::from("fmu/documentation"),
+        plots: match args.iter().position(|a| a == "--plots") {
+            None => None,
+            Some(_) => Some(option(args, "--plots", "")?),
+        },
     };
     let out = option(args, "--out", "fmu/FlexTrip.fmu")?;
     write_fmu(&input, &out)?;

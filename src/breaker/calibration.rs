@@ -65,7 +65,7 @@ pub fn steady_temperatures(
     for _ in 0..500 {
         let next = pole
             .network
-            .steady_state(&pole.joule_heat(i * i, &t), t_amb);
+            .steady_state(&pole.joule_heat(i * i, &t, true), t_amb);
         let change = next
             .iter()
             .zip(&t)
@@ -90,7 +90,9 @@ pub fn calibrate(p: &Params, pole: &Pole) -> Result<Calibration, CalibrationErro
     let i_cal = p.steady_trip_ratio * p.ir();
     let t = steady_temperatures(pole, i_cal, p.calibration_temperature)?;
     let t_trip = t[BIMETAL];
-    let tripbar_gap = p.bimetal.gap_for_force(t_trip, p.latch_release_force);
+    // the push that releases the latch is reached after the tip has travelled with the trip bar
+    let tripbar_gap =
+        p.bimetal.gap_for_force(t_trip, p.latch_release_force) - p.latch_release_travel;
     if tripbar_gap < 0.0 {
         return Err(CalibrationError::NegativeGap { gap: tripbar_gap });
     }

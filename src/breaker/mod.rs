@@ -2,6 +2,7 @@
 //! its advance, and the FMI variable table.
 
 pub mod calibration;
+pub mod mechanism;
 pub mod model;
 pub mod params;
 pub mod pole;

@@ -1,13 +1,15 @@
 //! The breaker model: the state of one pole, how it advances over an interval with a linearly varying
-//! current, and its outputs. Until the mechanism lands, the latch release is decided quasi-statically
-//! (DESIGN 5.4, 5.5): the thermal release acts when the bimetal's push on the trip bar reaches the latch
-//! release load; the magnetic release acts when the armature pull at its rest gap reaches the calibrated
-//! spring preload. The contacts then stay closed (the mechanism that opens them is not modelled yet),
-//! so `voltage` and `resistance` remain those of the closed pole.
+//! current, and its outputs. The thermal network (DESIGN 5.5) is advanced by exact exponential
+//! sub-steps; the trip mechanism ([`super::mechanism`]) is driven by the current and the bimetal
+//! temperature and decides the latch release, the contact opening and the contact force; the arc
+//! ([`crate::physics::arc`]) follows the contact gap and gives the pole voltage while the contacts part.
 
 use super::calibration::{Calibration, CalibrationError, calibrate};
+use super::mechanism::{self, LoadParams, MechEvent, MechState, Mechanism, MechanismError, Mode};
 use super::params::Params;
 use super::pole::Pole;
+use crate::mbd::model_file::ModelFile;
+use crate::physics::arc::{ArcEvent, ArcEvents, ArcPhase, ArcState, ArcStep};
 use crate::physics::thermal::{BIMETAL, CONDUCTOR, NODES, ThermalError};
 
 /// Largest temperature change of any node in one accepted thermal sub-step, K. Bounds the error of
@@ -15,8 +17,8 @@ use crate::physics::thermal::{BIMETAL, CONDUCTOR, NODES, ThermalError};
 const MAX_STEP_DELTA_T: f64 = 5.0;
 /// Smallest thermal sub-step, s.
 const MIN_SUBSTEP: f64 = 1e-9;
-/// Time resolution of the located release instant, s.
-const EVENT_TOLERANCE: f64 = 1e-9;
+/// Longest piece of a dynamic advance, s: the arc follows the gap linearly over a piece.
+const ARC_PIECE: f64 = 10e-6;
 
 /// Why the latch released.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -27,7 +29,7 @@ pub enum TripCause {
     Magnetic = 1,
     /// Thermal (overload) release.
     Thermal = 2,
-    /// Electrodynamic blow-open only (comes with the mechanism).
+    /// The contacts were blown open by the electrodynamic force with the latch holding.
     Electrodynamic = 3,
 }
 
@@ -56,7 +58,8 @@ impl TripCause {
     }
 }
 
-/// The complete dynamic state of the model: a plain value, cloned for FMU state snapshots.
+/// The complete dynamic state of the model except the mechanism's (see [`Breaker::mechanism_state`]):
+/// a plain value, cloned for FMU state snapshots.
 #[derive(Clone, Debug, PartialEq)]
 pub struct State {
     /// Node temperatures, K (conductor, bimetal, case, handle).
@@ -67,16 +70,23 @@ pub struct State {
     pub tripped: bool,
     /// Time of the release, s; -1 before.
     pub trip_time: f64,
-    /// Why the latch released.
+    /// Why the latch released (or 3 when the contacts were blown open with the latch holding).
     pub trip_cause: TripCause,
+    /// What woke the mechanism last (magnetic: the armature pull; thermal: the bimetal creep;
+    /// electrodynamic: the blow-open force).
+    pub wake_cause: TripCause,
     /// Pole current at the current time, A.
     pub current: f64,
     /// Time derivative of the current to use during the next step, A/s.
     pub current_derivative: f64,
-    /// Accepted internal steps.
+    /// Accepted internal thermal steps.
     pub steps: u64,
-    /// Rejected internal steps.
+    /// Rejected internal thermal steps.
     pub rejected: u64,
+    /// The arc.
+    pub arc: ArcState,
+    /// A re-strike has been logged (it is logged once).
+    pub restrike_logged: bool,
 }
 
 /// Something that happened during an advance, for the `logEvents` category.
@@ -90,16 +100,81 @@ pub enum Event {
         cause: TripCause,
         /// Current at that instant, A.
         current: f64,
-        /// The force that released it (bimetal push or armature pull), N.
-        force: f64,
-        /// The load it overcame (latch release load or armature preload), N.
-        threshold: f64,
+    },
+    /// The mechanism left its static equilibrium.
+    MechanismMoving {
+        /// Time, s.
+        time: f64,
+        /// What drove it.
+        cause: TripCause,
+        /// Current at that instant, A.
+        current: f64,
+    },
+    /// The contacts parted.
+    ContactSeparated {
+        /// Time, s.
+        time: f64,
+        /// Current at that instant, A.
+        current: f64,
+        /// With the latch still holding: blown open by the electrodynamic force.
+        blow_open: bool,
+    },
+    /// The contacts touched again.
+    ContactsTouched {
+        /// Time, s.
+        time: f64,
+    },
+    /// The contact arm reached its open stop.
+    OpenStop {
+        /// Time, s.
+        time: f64,
+        /// Speed of the contact point, m/s.
+        speed: f64,
+    },
+    /// The mechanism came to rest after the trip.
+    AtRest {
+        /// Time, s.
+        time: f64,
+    },
+    /// An arc ignited at contact separation.
+    ArcIgnited {
+        /// Time, s.
+        time: f64,
+        /// Current, A.
+        current: f64,
+    },
+    /// The contacts parted without an arc (current below the minimum arc current).
+    OpenedWithoutArc {
+        /// Time, s.
+        time: f64,
+    },
+    /// The arc went out at a current zero.
+    ArcExtinguished {
+        /// Time, s.
+        time: f64,
+        /// Contact gap, m.
+        gap: f64,
+    },
+    /// Current through the open pole: the arc burns again.
+    Restrike {
+        /// Time, s.
+        time: f64,
+        /// Current, A.
+        current: f64,
     },
 }
 
 /// Why an advance stopped early.
 #[derive(Clone, Debug, PartialEq)]
 pub enum AdvanceError {
+    /// The mechanism's integrator failed (a defect or an extreme input); the state is left valid at
+    /// `time`.
+    Mechanism {
+        /// Last time at which the state is valid, s.
+        time: f64,
+        /// What failed.
+        reason: String,
+    },
     /// The conductor reached the melting point of copper: the model is outside its validity.
     /// The state is left valid at `time`.
     Melting {
@@ -113,6 +188,10 @@ pub enum AdvanceError {
 impl std::fmt::Display for AdvanceError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
+            Self::Mechanism { time, reason } => write!(
+                f,
+                "at t = {time} s the mechanism could not be advanced: {reason}"
+            ),
             Self::Melting { time, temperature } => write!(
                 f,
                 "at t = {time} s the conductor would reach {temperature:.1} K, above the melting point of \
@@ -129,6 +208,10 @@ pub enum BuildError {
     Thermal(ThermalError),
     /// The settings cannot be calibrated.
     Calibration(CalibrationError),
+    /// The mechanism cannot be built.
+    Mechanism(MechanismError),
+    /// The arc parameters are invalid.
+    Arc(String),
 }
 
 impl std::fmt::Display for BuildError {
@@ -136,49 +219,109 @@ impl std::fmt::Display for BuildError {
         match self {
             Self::Thermal(e) => e.fmt(f),
             Self::Calibration(e) => e.fmt(f),
+            Self::Mechanism(e) => e.fmt(f),
+            Self::Arc(e) => write!(f, "arc: {e}"),
         }
     }
 }
 
-/// The breaker: built physics, calibration and state.
-#[derive(Clone, Debug)]
+/// The breaker: built physics, calibration, mechanism and state.
+#[derive(Clone)]
 pub struct Breaker {
     pole: Pole,
     calibration: Calibration,
+    mech: Mechanism,
+    /// |i| at which the electrodynamic force reaches the Static threshold of the mechanism, A.
+    blow_open_current: f64,
     /// The dynamic state.
     pub state: State,
     events: Vec<Event>,
+    mech_events: Vec<MechEvent>,
+    pieces: Vec<(f64, f64)>,
+}
+
+impl std::fmt::Debug for Breaker {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Breaker")
+            .field("calibration", &self.calibration)
+            .field("state", &self.state)
+            .finish_non_exhaustive()
+    }
 }
 
 impl Breaker {
-    /// Builds and calibrates the breaker, starting cold (every node at the ambient temperature), closed
-    /// and latched, with zero current.
+    /// Builds the mechanism of `model`, calibrates the settings, and starts cold (every node at the
+    /// ambient temperature), closed and latched, with zero current.
     ///
     /// # Errors
-    /// [`BuildError`] when the network is invalid or the settings cannot be calibrated.
-    pub fn new(params: Params) -> Result<Self, BuildError> {
+    /// [`BuildError`] when the network is invalid, the settings cannot be calibrated or the mechanism
+    /// cannot be built.
+    pub fn new(params: Params, model: &ModelFile) -> Result<Self, BuildError> {
+        let mut params = params;
+        params
+            .arc
+            .validate()
+            .map_err(|e| BuildError::Arc(format!("{e:?}")))?;
+        let opts = mechanism::Options {
+            flexible: params.flexible,
+            modes: Some(params.flex_modes as usize),
+            rtol: params.solver_rtol,
+            rho_inf: params.solver_rho_inf,
+        };
+        let lp = LoadParams {
+            contact: params.contact.clone(),
+            magnet: params.magnet.clone(),
+            armature_gap: params.armature_gap,
+        };
+        let mut mech =
+            Mechanism::new(model, &opts, lp, &params.bimetal).map_err(BuildError::Mechanism)?;
+        params.contact_force = mech.closed_contact_force();
+        params.armature_gap = mech.armature_rest_gap();
+        params.bimetal.length = mech.bimetal_length();
         let pole = Pole::new(params).map_err(BuildError::Thermal)?;
         let calibration = calibrate(&pole.params, &pole).map_err(BuildError::Calibration)?;
+        mech.calibrate(calibration.armature_preload, calibration.tripbar_gap)
+            .map_err(BuildError::Mechanism)?;
+        let fk0 = mech.closed_contact_force();
+        // |i| at which the electrodynamic force reaches the wake fraction of F_K (monotone in |i|)
+        let target = mechanism::BLOW_OPEN_WAKE * fk0;
+        let (mut lo, mut hi) = (0.0_f64, 1e7_f64);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if mech.electrodynamic_force(mid, fk0) >= target {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
         let t_amb = pole.params.ambient_temperature;
         Ok(Self {
             pole,
             calibration,
+            mech,
+            blow_open_current: hi,
             state: State {
                 temperatures: [t_amb; NODES],
                 i2t: 0.0,
                 tripped: false,
                 trip_time: -1.0,
                 trip_cause: TripCause::None,
+                wake_cause: TripCause::None,
                 current: 0.0,
                 current_derivative: 0.0,
                 steps: 0,
                 rejected: 0,
+                arc: ArcState::new(),
+                restrike_logged: false,
             },
-            events: Vec::with_capacity(4),
+            events: Vec::with_capacity(8),
+            mech_events: Vec::with_capacity(8),
+            pieces: Vec::with_capacity(64),
         })
     }
 
-    /// The parameters.
+    /// The parameters (with the values the mechanism fixes: contact force, armature gap, bimetal
+    /// length).
     #[must_use]
     pub fn params(&self) -> &Params {
         &self.pole.params
@@ -195,6 +338,32 @@ impl Breaker {
         &self.calibration
     }
 
+    /// The mechanism (read-only).
+    #[must_use]
+    pub fn mechanism(&self) -> &Mechanism {
+        &self.mech
+    }
+
+    /// The mechanism's complete state, for snapshots and serialization.
+    #[must_use]
+    pub fn mechanism_state(&self) -> MechState {
+        self.mech.snapshot()
+    }
+
+    /// Restores the mechanism's state.
+    ///
+    /// # Errors
+    /// [`MechanismError`] when the state does not fit this mechanism.
+    pub fn restore_mechanism(&mut self, s: MechState) -> Result<(), MechanismError> {
+        self.mech.restore(s)
+    }
+
+    /// |i| above which the mechanism integrates the electrodynamic load, A.
+    #[must_use]
+    pub fn blow_open_current(&self) -> f64 {
+        self.blow_open_current
+    }
+
     /// Whether events were recorded since the last [`Breaker::drain_events`].
     #[must_use]
     pub fn has_events(&self) -> bool {
@@ -206,42 +375,116 @@ impl Breaker {
         self.events.drain(..)
     }
 
-    /// Series resistance of the closed pole now, Ohm.
+    /// Contact force F_K at K now, N (0 when apart).
+    #[must_use]
+    pub fn contact_force(&self) -> f64 {
+        self.mech.contact_force_at(self.state.current)
+    }
+
+    /// Resistance of the closed pole now, Ohm: path, bimetal and the Holm constriction at F_K.
+    fn closed_resistance(&self) -> f64 {
+        self.closed_resistance_at(self.state.current)
+    }
+
+    /// Resistance of the closed pole at current `i` (A), Ohm: F_K falls with the electrodynamic force.
+    fn closed_resistance_at(&self, i: f64) -> f64 {
+        let r = self.pole.resistances(&self.state.temperatures);
+        let fk = self.mech.contact_force_at(i).max(1e-3);
+        r.path + r.bimetal + self.params().contact.constriction_resistance(fk)
+    }
+
+    /// Equivalent pole resistance u/i now, Ohm.
     #[must_use]
     pub fn resistance(&self) -> f64 {
-        self.pole.resistances(&self.state.temperatures).total()
+        let arc = &self.state.arc;
+        let p = &self.params().arc;
+        let i = self.state.current;
+        match arc.phase {
+            ArcPhase::Closed => self.closed_resistance(),
+            ArcPhase::Arcing => {
+                let r = self.pole.resistances(&self.state.temperatures);
+                r.path + r.bimetal + arc.resistance(p, i)
+            }
+            ArcPhase::Open => arc.resistance(p, i),
+        }
     }
 
-    /// Voltage across the pole now, V: i (R_path + R_contact + R_bimetal).
+    /// Voltage across the pole now, V: i R while closed, the arc voltage plus the path drop while
+    /// arcing, i R_open when open.
     #[must_use]
     pub fn voltage(&self) -> f64 {
-        self.state.current * self.resistance()
+        let arc = &self.state.arc;
+        let p = &self.params().arc;
+        let i = self.state.current;
+        match arc.phase {
+            ArcPhase::Closed => i * self.closed_resistance(),
+            ArcPhase::Arcing => {
+                let r = self.pole.resistances(&self.state.temperatures);
+                i * (r.path + r.bimetal) + arc.voltage(p, i)
+            }
+            ArcPhase::Open => arc.voltage(p, i),
+        }
     }
 
-    /// Holm constriction repulsion now, N, Eq. (15).
+    /// d voltage / d current at the present state, Ohm.
+    #[must_use]
+    pub fn dvoltage_dcurrent(&self) -> f64 {
+        let arc = &self.state.arc;
+        match arc.phase {
+            ArcPhase::Closed => {
+                // d(i R(F_K(i)))/di: R plus the constriction's change with the contact force, by a
+                // central difference of the closed-pole law (no state changes)
+                let i = self.state.current;
+                let d = 1e-6 * i.abs().max(1.0);
+                ((i + d) * self.closed_resistance_at(i + d)
+                    - (i - d) * self.closed_resistance_at(i - d))
+                    / (2.0 * d)
+            }
+            ArcPhase::Arcing => {
+                let r = self.pole.resistances(&self.state.temperatures);
+                r.path + r.bimetal
+            }
+            ArcPhase::Open => arc.dvoltage_dcurrent(&self.params().arc),
+        }
+    }
+
+    /// Holm constriction repulsion now, N, Eq. (15) (0 when apart).
     #[must_use]
     pub fn holm_force(&self) -> f64 {
-        let p = self.params();
-        p.contact.holm_force(self.state.current, p.contact_force)
+        self.mech
+            .holm_force(self.state.current, self.contact_force().max(1e-3))
     }
 
-    /// Armature pull at its rest gap now, N, Eq. (10).
+    /// Loop force now, referred to K (torque about the pivot / r_K), N, Eq. (16).
+    #[must_use]
+    pub fn lorentz_force(&self) -> f64 {
+        self.mech.lorentz_force(self.state.current)
+    }
+
+    /// Electrodynamic force F_ed = F_Holm + F_Lorentz now, N, Eq. (14).
+    #[must_use]
+    pub fn electrodynamic_force(&self) -> f64 {
+        self.holm_force() + self.lorentz_force()
+    }
+
+    /// Torque M_K of the electrodynamic force on the moving contact about its pivot now, N m.
+    #[must_use]
+    pub fn contact_torque(&self) -> f64 {
+        self.electrodynamic_force() * self.mech.contact_radius()
+    }
+
+    /// Armature pull at its present air gap now, N, Eq. (10).
     #[must_use]
     pub fn electromagnet_force(&self) -> f64 {
-        let p = self.params();
-        p.magnet.force(self.state.current, p.armature_gap)
+        let gap = self.mech.st.kin.armature_gap.max(1e-5);
+        self.params().magnet.force(self.state.current, gap)
     }
 
-    /// Push of the bimetal on the trip bar now, N, Eq. (11) against the calibrated gap.
+    /// Push of the bimetal on the trip bar now, N (from the mechanism: the contact force at the bimetal
+    /// tip).
     #[must_use]
     pub fn bimetal_force(&self) -> f64 {
-        self.bimetal_force_at(&self.state.temperatures)
-    }
-
-    fn bimetal_force_at(&self, t: &[f64; NODES]) -> f64 {
-        self.params()
-            .bimetal
-            .force_on_trip_bar(t[BIMETAL], self.calibration.tripbar_gap)
+        self.mech.st.kin.bimetal_push
     }
 
     /// Advances the state from `t0` to `t1` (s) with the current varying linearly from
@@ -249,14 +492,17 @@ impl Breaker {
     /// extrapolated value at `t1` and the derivative is reset to zero.
     ///
     /// # Errors
-    /// [`AdvanceError::Melting`] when the conductor would melt; the state is then valid at the time the
-    /// error carries.
+    /// [`AdvanceError::Melting`] when the conductor would melt, [`AdvanceError::Mechanism`] when the
+    /// mechanism's integrator fails; the state is then valid at the time the error carries.
     pub fn advance(&mut self, t0: f64, t1: f64) -> Result<(), AdvanceError> {
         let (i0, di) = (self.state.current, self.state.current_derivative);
         let current_at = |t: f64| i0 + di * (t - t0);
-        self.magnetic_check(t0, t1, i0, di);
+        let tb0 = self.state.temperatures[BIMETAL];
+        let snapshot = (self.state.clone(), self.mech.snapshot());
+        // thermal network: exact exponential sub-steps
         let mut t = t0;
         let mut h = t1 - t0;
+        let mut i2t = 0.0;
         while t < t1 {
             let remaining = t1 - t;
             h = h.min(remaining);
@@ -288,34 +534,207 @@ impl Breaker {
                 });
             }
             let t_end = if h >= remaining { t1 } else { t + h };
-            let earlier_release_possible = !self.state.tripped || self.state.trip_time > t;
-            if earlier_release_possible
-                && self.bimetal_force_at(&next) >= self.params().latch_release_force
-            {
-                self.locate_thermal_release(t, t_end, &current_at);
-            }
             let (ia, ib) = (current_at(t), current_at(t_end));
-            self.state.i2t += (t_end - t) * (ia * ia + ia * ib + ib * ib) / 3.0;
+            i2t += (t_end - t) * (ia * ia + ia * ib + ib * ib) / 3.0;
             self.state.temperatures = next;
             self.state.steps += 1;
             t = t_end;
             // let the next sub-step grow again
             h *= 2.0;
         }
+        // mechanism, driven by the current and the bimetal's free deflection
+        let bim = &self.params().bimetal;
+        let (f0, f1) = (
+            bim.free_deflection(tb0),
+            bim.free_deflection(self.state.temperatures[BIMETAL]),
+        );
+        let was_static = self.mech.st.mode == Mode::Static;
+        let wake = if was_static {
+            self.wake_time(t0, t1, i0, di)
+        } else {
+            None
+        };
+        let max_piece = if was_static && wake.is_none() {
+            t1 - t0
+        } else {
+            ARC_PIECE
+        };
+        let mut mev = std::mem::take(&mut self.mech_events);
+        let mut pieces = std::mem::take(&mut self.pieces);
+        mev.clear();
+        pieces.clear();
+        let r = self.mech.advance(
+            t0,
+            t1,
+            i0,
+            di,
+            f0,
+            f1,
+            wake.map(|w| w.0),
+            max_piece,
+            &mut mev,
+            &mut pieces,
+        );
+        if let Err(e) = r {
+            // keep the last consistent state: back to t0
+            self.state = snapshot.0;
+            let _ = self.mech.restore(snapshot.1);
+            self.mech_events = mev;
+            self.pieces = pieces;
+            return Err(AdvanceError::Mechanism {
+                time: t0,
+                reason: e.to_string(),
+            });
+        }
+        if was_static && self.mech.st.mode == Mode::Dynamic {
+            let (time, cause) = match wake {
+                Some((tw, c)) if pieces.first().is_some_and(|p| p.0 <= tw) => (tw, c),
+                _ => (pieces.first().map_or(t0, |p| p.0), TripCause::Thermal),
+            };
+            self.state.wake_cause = cause;
+            self.events.push(Event::MechanismMoving {
+                time,
+                cause,
+                current: current_at(time),
+            });
+        }
+        for e in &mev {
+            match *e {
+                MechEvent::LatchReleased(time) => {
+                    if !self.state.tripped {
+                        let cause = match self.state.wake_cause {
+                            TripCause::Thermal => TripCause::Thermal,
+                            _ => TripCause::Magnetic,
+                        };
+                        self.state.tripped = true;
+                        self.state.trip_time = time;
+                        self.state.trip_cause = cause;
+                        self.events.push(Event::LatchReleased {
+                            time,
+                            cause,
+                            current: current_at(time),
+                        });
+                    }
+                }
+                MechEvent::Separated(time) => {
+                    // blown open: the electrodynamic force woke the mechanism and the latch holds
+                    let blow_open = !self.state.tripped
+                        && self.state.wake_cause == TripCause::Electrodynamic
+                        && self.mech.st.kin.latched;
+                    if blow_open {
+                        self.state.trip_cause = TripCause::Electrodynamic;
+                    }
+                    self.events.push(Event::ContactSeparated {
+                        time,
+                        current: current_at(time),
+                        blow_open,
+                    });
+                }
+                MechEvent::Touched(time) => self.events.push(Event::ContactsTouched { time }),
+                MechEvent::OpenStop(time, speed) => {
+                    self.events.push(Event::OpenStop { time, speed });
+                }
+                MechEvent::AtRest(time) => self.events.push(Event::AtRest { time }),
+            }
+        }
+        // the arc follows the gap piece by piece
+        let mut ta = t0;
+        let mut gap_a = self.arc_gap_start(&snapshot.1);
+        let mut aev = ArcEvents::new();
+        for &(tb, gap_b) in &pieces {
+            if tb <= ta {
+                gap_a = gap_b;
+                continue;
+            }
+            let step = ArcStep {
+                t0: ta,
+                h: tb - ta,
+                i0: current_at(ta),
+                i1: current_at(tb),
+                gap0: gap_a,
+                gap1: gap_b,
+            };
+            let p = self.pole.params.arc.clone();
+            if let Err(e) = self.state.arc.advance(&p, &step, &mut aev) {
+                self.state = snapshot.0;
+                let _ = self.mech.restore(snapshot.1);
+                self.mech_events = mev;
+                self.pieces = pieces;
+                return Err(AdvanceError::Mechanism {
+                    time: t0,
+                    reason: format!("arc: {e:?}"),
+                });
+            }
+            for ev in aev.iter() {
+                match *ev {
+                    ArcEvent::Ignition(time, current) => {
+                        self.events.push(Event::ArcIgnited { time, current });
+                    }
+                    ArcEvent::OpenedWithoutArc(time) => {
+                        self.events.push(Event::OpenedWithoutArc { time });
+                    }
+                    ArcEvent::Extinction(time, gap) => {
+                        self.events.push(Event::ArcExtinguished { time, gap });
+                    }
+                    ArcEvent::Restrike(time, current, _) => {
+                        if !self.state.restrike_logged {
+                            self.state.restrike_logged = true;
+                            self.events.push(Event::Restrike { time, current });
+                        }
+                    }
+                    ArcEvent::PlatesEntered(_) | ArcEvent::Reclosed(_) => {}
+                }
+            }
+            ta = tb;
+            gap_a = gap_b;
+        }
+        self.mech_events = mev;
+        self.pieces = pieces;
+        self.state.i2t += i2t;
         self.state.current = current_at(t1);
         self.state.current_derivative = 0.0;
         Ok(())
     }
 
+    /// The contact gap at the start of an advance, from the mechanism's state then.
+    fn arc_gap_start(&self, s: &MechState) -> f64 {
+        s.kin.gap
+    }
+
+    /// First time in [`t0`, `t1`] at which the current-driven loads exceed the mechanism's Static
+    /// thresholds, and which: the armature pull its calibrated preload (|i| reaches the magnetic
+    /// threshold; the pull is monotone in |i|), or the electrodynamic force its wake fraction of F_K.
+    fn wake_time(&self, t0: f64, t1: f64, i0: f64, di: f64) -> Option<(f64, TripCause)> {
+        let mag = self.calibration.magnetic_threshold;
+        let ed = self.blow_open_current;
+        let (thr, cause) = if mag <= ed {
+            (mag, TripCause::Magnetic)
+        } else {
+            (ed, TripCause::Electrodynamic)
+        };
+        let at = if i0.abs() >= thr {
+            Some(t0)
+        } else if di != 0.0 {
+            let target = thr.copysign(di);
+            let s = (target - i0) / di;
+            (s >= 0.0 && t0 + s <= t1).then_some(t0 + s)
+        } else {
+            None
+        };
+        at.map(|t| (t, cause))
+    }
+
     /// Temperatures after `h` (s) from `t` (K), the current going linearly from `ia` to `ib` (A):
     /// exact exponential for the network, trapezoidal in the temperature dependence of the Joule heat.
+    /// The contact resistance heats only while the contacts touch.
     fn thermal_trial(&self, t: &[f64; NODES], ia: f64, ib: f64, h: f64) -> [f64; NODES] {
         let t_amb = self.params().ambient_temperature;
         let i2 = (ia * ia + ia * ib + ib * ib) / 3.0;
-        let q0 = self.pole.joule_heat(i2, t);
+        let closed = self.state.arc.phase == ArcPhase::Closed;
+        let q0 = self.pole.joule_heat(i2, t, closed);
         let mut pred = *t;
         self.pole.network.advance(&mut pred, &q0, t_amb, h);
-        let q1 = self.pole.joule_heat(i2, &pred);
+        let q1 = self.pole.joule_heat(i2, &pred, closed);
         let mut q = [0.0; NODES];
         for k in 0..NODES {
             q[k] = 0.5 * (q0[k] + q1[k]);
@@ -323,87 +742,5 @@ impl Breaker {
         let mut out = *t;
         self.pole.network.advance(&mut out, &q, t_amb, h);
         out
-    }
-
-    /// Bisection for the instant in (`ta`, `tb`] at which the bimetal push reaches the release load.
-    fn locate_thermal_release(&mut self, ta: f64, tb: f64, current_at: &dyn Fn(f64) -> f64) {
-        let release = self.params().latch_release_force;
-        let (mut lo, mut hi) = (ta, tb);
-        while hi - lo > EVENT_TOLERANCE {
-            let mid = 0.5 * (lo + hi);
-            let temps = self.thermal_trial(
-                &self.state.temperatures,
-                current_at(ta),
-                current_at(mid),
-                mid - ta,
-            );
-            if self.bimetal_force_at(&temps) >= release {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
-        let temps = self.thermal_trial(
-            &self.state.temperatures,
-            current_at(ta),
-            current_at(hi),
-            hi - ta,
-        );
-        self.release(
-            hi,
-            TripCause::Thermal,
-            current_at(hi),
-            self.bimetal_force_at(&temps),
-            release,
-        );
-    }
-
-    /// The magnetic release acts at the first instant in [`t0`, `t1`] at which |i| reaches the
-    /// calibrated threshold (the armature pull is monotone in |i|, so this is where it meets the preload).
-    fn magnetic_check(&mut self, t0: f64, t1: f64, i0: f64, di: f64) {
-        if self.state.tripped {
-            return;
-        }
-        let thr = self.calibration.magnetic_threshold;
-        let at = if i0.abs() >= thr {
-            Some(t0)
-        } else if di != 0.0 {
-            // i0 + di s = +-thr; the sign the current is moving towards
-            let target = thr.copysign(di);
-            let s = (target - i0) / di;
-            (s >= 0.0 && t0 + s <= t1).then_some(t0 + s)
-        } else {
-            None
-        };
-        if let Some(t) = at {
-            let i = i0 + di * (t - t0);
-            let p = self.params();
-            let f = p.magnet.force(i, p.armature_gap);
-            self.release(
-                t,
-                TripCause::Magnetic,
-                i,
-                f,
-                self.calibration.armature_preload,
-            );
-        }
-    }
-
-    fn release(&mut self, time: f64, cause: TripCause, current: f64, force: f64, threshold: f64) {
-        if self.state.tripped && self.state.trip_time <= time {
-            return;
-        }
-        self.state.tripped = true;
-        self.state.trip_time = time;
-        self.state.trip_cause = cause;
-        self.events
-            .retain(|e| !matches!(e, Event::LatchReleased { .. }));
-        self.events.push(Event::LatchReleased {
-            time,
-            cause,
-            current,
-            force,
-            threshold,
-        });
     }
 }

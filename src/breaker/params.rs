@@ -1,6 +1,7 @@
 //! The parameters of the default 160 A / 400 V single-pole thermal-magnetic MCCB (DESIGN 5.3-5.6), with
 //! the rationale of every default. All SI.
 
+use crate::physics::arc::ArcParams;
 use crate::physics::bimetal::Bimetal;
 use crate::physics::contact::ContactPair;
 use crate::physics::magnetic::MagneticCircuit;
@@ -25,8 +26,9 @@ pub struct Params {
     /// non-tripping 1.05 Ir and tripping 1.30 Ir currents).
     pub steady_trip_ratio: f64,
 
-    /// Contact force F_K of the closed contacts, N (paper: 19 N). With the mechanism this comes from the
-    /// contact spring; until then it is this parameter.
+    /// Contact force F_K of the closed contacts, N. Not a free parameter: the breaker sets it from the
+    /// static equilibrium of the closed mechanism (contact spring over-travel; paper: 19 N), and the
+    /// calibration and the thermal network's contact resistance use it.
     pub contact_force: f64,
     /// The main contact pair (Holm force and constriction resistance).
     pub contact: ContactPair,
@@ -42,14 +44,30 @@ pub struct Params {
 
     /// The bimetal strip.
     pub bimetal: Bimetal,
-    /// Load at the trip bar that releases the latch, N (DESIGN 5.1: unlatching force 1-5 N; default
-    /// 2.5 N).
+    /// Push of the bimetal on the trip bar at which the mechanism releases the latch in quasi-static
+    /// creep, N (DESIGN 5.1: unlatching force 1-5 N). The thermal calibration places the dial so that
+    /// this push is reached at the calibration current; the value is a property of the mechanism model
+    /// (measured by `tests/breaker_mechanism.rs`, which fails when the model and this value disagree).
     pub latch_release_force: f64,
+    /// Travel of the bimetal tip from its first touch of the trip bar to the latch release, m (a
+    /// property of the mechanism model like [`Params::latch_release_force`]).
+    pub latch_release_travel: f64,
+    /// Flexible bodies as in the model file (`true`, the paper's "considering structure flexibility") or
+    /// every body rigid except the bimetal (`false`).
+    pub flexible: bool,
+    /// Retained fixed-interface modes per flexible body (DESIGN 4.3: default 4).
+    pub flex_modes: u32,
+    /// Relative tolerance of the mechanism integrator's error control (default 1e-6).
+    pub solver_rtol: f64,
+    /// Spectral radius at infinity of generalized-alpha (DESIGN 6: default 0.8).
+    pub solver_rho_inf: f64,
+    /// The arc between the opening contacts (DESIGN 5.6).
+    pub arc: ArcParams,
 
     /// The magnetic circuit of the instantaneous release.
     pub magnet: MagneticCircuit,
-    /// Air gap of the armature at rest (breaker closed, armature not attracted), each of the two gaps,
-    /// m (default 2.5 mm).
+    /// Air gap of the armature at rest, each of the two gaps, m. Not a free parameter: the breaker sets
+    /// it from the model geometry (|core - pole| of the armature at rest; default model 2.5 mm).
     pub armature_gap: f64,
 
     /// The thermal network.
@@ -106,6 +124,12 @@ impl Default for Params {
                 flat_temperature: 293.15,
             },
             latch_release_force: 2.5,
+            latch_release_travel: 0.3e-3,
+            flexible: true,
+            flex_modes: 4,
+            solver_rtol: 1e-6,
+            solver_rho_inf: 0.8,
+            arc: ArcParams::default(),
             magnet: MagneticCircuit {
                 turns: 1.0,
                 pole_area: 1.2e-4,

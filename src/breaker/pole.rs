@@ -57,12 +57,14 @@ impl Pole {
     }
 
     /// Joule heat per node, W, for a mean squared current `i2` (A^2) at temperatures `t` (K): the path
-    /// and the contacts heat the conductor node, the strip its own node.
+    /// and, while they touch (`closed`), the contacts heat the conductor node, the strip its own node.
+    /// The arc's energy is not put into the network: it goes mostly into the arc chute's gas and plates.
     #[must_use]
-    pub fn joule_heat(&self, i2: f64, t: &[f64; NODES]) -> [f64; NODES] {
+    pub fn joule_heat(&self, i2: f64, t: &[f64; NODES], closed: bool) -> [f64; NODES] {
         let r = self.resistances(t);
         let mut q = [0.0; NODES];
-        q[CONDUCTOR] = i2 * (r.path + r.contact);
+        let contact = if closed { r.contact } else { 0.0 };
+        q[CONDUCTOR] = i2 * (r.path + contact);
         q[BIMETAL] = i2 * r.bimetal;
         q
     }

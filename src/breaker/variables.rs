@@ -3,8 +3,11 @@
 //! the FMI layer are all generated from [`VARIABLES`].
 //!
 //! Value references are allocated in ranges per subsystem and never reused: 1 input; 100-199 forces;
-//! 200-299 electrical; 300-399 temperatures; 400-499 trip state; 500-599 solver statistics;
-//! 1000-1999 parameters; 2000-2999 calculated parameters.
+//! 200-299 electrical; 300-399 temperatures; 400-499 trip state; 500-599 solver statistics; 600-699
+//! contact kinematics and flexibility; 700-799 arc; 1000-1999 parameters; 2000-2999 calculated
+//! parameters. Retired references (not reused): 1010 (`contact.force` was a parameter; F_K now comes
+//! from the mechanism, output 607), 1030 and 1055 (`bimetal.length`, `armature.gap` are geometry of the
+//! mechanism model, now calculated parameters 2006 and 2007).
 
 use super::model::Breaker;
 use super::params::Params;
@@ -122,8 +125,19 @@ impl Variable {
     pub fn start(&self) -> Option<Value> {
         match self.access {
             Access::Input => Some(Value::Real(0.0)),
-            Access::Param { get, .. } => Some(Value::Real(get(&Params::default()))),
+            Access::Param { get, .. } => Some(self.value_of(get(&Params::default()))),
             Access::Computed(_) => None,
+        }
+    }
+
+    /// A parameter's stored number as a value of this variable's type.
+    #[must_use]
+    pub fn value_of(&self, x: f64) -> Value {
+        match self.ty {
+            ValueType::Real => Value::Real(x),
+            // parameters are integral by their range check
+            ValueType::Integer => Value::Integer(x as i32),
+            ValueType::Boolean => Value::Boolean(x != 0.0),
         }
     }
 }
@@ -192,6 +206,21 @@ const fn param(
     }
 }
 
+const fn typed_param(
+    name: &'static str,
+    vr: u32,
+    ty: ValueType,
+    description: &'static str,
+    get: fn(&Params) -> f64,
+    set: fn(&mut Params, f64),
+    range: Range,
+) -> Variable {
+    Variable {
+        ty,
+        ..param(name, vr, None, description, get, set, range)
+    }
+}
+
 const fn calculated(
     name: &'static str,
     vr: u32,
@@ -229,11 +258,13 @@ pub static VARIABLES: &[Variable] = &[
         access: Access::Input,
         depends_on_current: false,
     },
-    output("force.holm", 101, Some("N"), "Holm constriction repulsion at the closed contacts, Eq. (15)", |b| Real(b.holm_force()), true),
-    output("force.electromagnet", 102, Some("N"), "Armature pull of the magnetic release at its rest gap, Eq. (10)", |b| Real(b.electromagnet_force()), true),
-    output("force.bimetal", 103, Some("N"), "Push of the thermobimetal on the trip bar, Eq. (11) against the calibrated gap", |b| Real(b.bimetal_force()), false),
-    output("voltage", 201, Some("V"), "Voltage across the pole: i (R_path + R_contact + R_bimetal) while closed", |b| Real(b.voltage()), true),
-    output("resistance", 202, Some("Ohm"), "Equivalent pole resistance u/i (for implicit coupling by the master)", |b| Real(b.resistance()), false),
+    output("force.holm", 101, Some("N"), "Holm constriction repulsion at the closed contacts, Eq. (15), with the contact force F_K of the mechanism (0 when apart)", |b| Real(b.holm_force()), true),
+    output("force.electromagnet", 102, Some("N"), "Armature pull of the magnetic release at the armature's present air gap, Eq. (10)", |b| Real(b.electromagnet_force()), true),
+    output("force.bimetal", 103, Some("N"), "Push of the thermobimetal tip on the trip bar (contact force of the bent cantilever, Eq. (11))", |b| Real(b.bimetal_force()), false),
+    output("force.lorentz", 104, Some("N"), "Loop (Lorentz) repulsion on the moving contact, Eq. (16), Biot-Savart over the conductor path, referred to K (torque about the pivot / r_K)", |b| Real(b.lorentz_force()), true),
+    output("force.electrodynamic", 105, Some("N"), "F_ed = F_Holm + F_Lorentz, Eq. (14), at K", |b| Real(b.electrodynamic_force()), true),
+    output("voltage", 201, Some("V"), "Voltage across the pole: i (R_path + R_contact + R_bimetal) while closed, arc voltage + path drop while arcing, i R_open when open", |b| Real(b.voltage()), true),
+    output("resistance", 202, Some("Ohm"), "Equivalent pole resistance u/i (for implicit coupling by the master)", |b| Real(b.resistance()), true),
     output("i2t", 203, Some("A2.s"), "Joule integral of the current since the start", |b| Real(b.state.i2t), false),
     output("temperature.conductor", 301, Some("K"), "Temperature of the conductor path (terminals, busbars, heater, contacts)", |b| Real(b.state.temperatures[CONDUCTOR]), false),
     output("temperature.bimetal", 302, Some("K"), "Temperature of the thermobimetal", |b| Real(b.state.temperatures[BIMETAL]), false),
@@ -242,9 +273,21 @@ pub static VARIABLES: &[Variable] = &[
     discrete("trip.latched", 401, ValueType::Boolean, None, "The latch still holds the cradle", |b| Boolean(!b.state.tripped)),
     discrete("trip.tripped", 402, ValueType::Boolean, None, "The latch has released (stays true until reset)", |b| Boolean(b.state.tripped)),
     discrete("trip.time", 403, ValueType::Real, Some("s"), "Time of latch release; -1 before", |b| Real(b.state.trip_time)),
-    discrete("trip.cause", 404, ValueType::Integer, None, "0 none, 1 magnetic, 2 thermal, 3 electrodynamic blow-open only", |b| Integer(b.state.trip_cause as i32)),
-    discrete("solver.steps", 501, ValueType::Integer, None, "Accepted internal steps since the start", |b| Integer(saturating_i32(b.state.steps))),
-    discrete("solver.rejected", 502, ValueType::Integer, None, "Rejected internal steps since the start", |b| Integer(saturating_i32(b.state.rejected))),
+    discrete("trip.cause", 404, ValueType::Integer, None, "0 none, 1 magnetic, 2 thermal, 3 electrodynamic blow-open only (contacts blown open, latch holding)", |b| Integer(b.state.trip_cause as i32)),
+    discrete("solver.steps", 501, ValueType::Integer, None, "Accepted internal steps since the start (thermal network and mechanism)", |b| Integer(saturating_i32(b.state.steps + b.mechanism().stats()[0]))),
+    discrete("solver.rejected", 502, ValueType::Integer, None, "Rejected internal steps since the start (thermal network and mechanism)", |b| Integer(saturating_i32(b.state.rejected + b.mechanism().stats()[1]))),
+    discrete("solver.newton_iterations", 503, ValueType::Integer, None, "Newton iterations of the mechanism integrator since the start", |b| Integer(saturating_i32(b.mechanism().stats()[2]))),
+    output("contact.angle", 601, Some("rad"), "Opening angle theta_K of the moving contact about its pivot, 0 = closed", |b| Real(b.mechanism().st.kin.angle), false),
+    output("contact.gap", 602, Some("m"), "Distance between the contact surfaces, 0 while touching", |b| Real(b.mechanism().st.kin.gap), false),
+    output("contact.displacement", 603, Some("m"), "Displacement S_K of the contact point K from its closed position", |b| Real(b.mechanism().st.kin.displacement), false),
+    output("contact.velocity", 604, Some("m/s"), "Speed v_K of the contact point K", |b| Real(b.mechanism().st.kin.velocity), false),
+    output("contact.acceleration", 605, Some("m/s2"), "Magnitude of the acceleration a_K of the contact point K", |b| Real(b.mechanism().st.kin.acceleration), false),
+    output("contact.torque", 606, Some("N.m"), "Torque M_K of the electrodynamic force on the moving contact about its pivot", |b| Real(b.contact_torque()), true),
+    output("contact.force", 607, Some("N"), "Contact pressure force F_K between fixed and moving contact (0 when apart)", |b| Real(b.contact_force()), true),
+    output("flex.tip_deflection", 610, Some("m"), "Elastic deflection of the contact point K normal to the moving contact arm (0 in rigid mode)", |b| Real(b.mechanism().st.kin.tip_deflection), false),
+    discrete("arc.active", 701, ValueType::Boolean, None, "An arc burns between the contacts", |b| Boolean(b.state.arc.is_burning())),
+    output("arc.energy", 702, Some("J"), "Arc energy: integral of u i while arcing", |b| Real(b.state.arc.energy), false),
+    output("arc.duration", 703, Some("s"), "Total arcing time so far", |b| Real(b.state.arc.duration), false),
     param("rated_current", 1001, Some("A"), "Rated current In", |p| p.rated_current, |p, v| p.rated_current = v, Positive),
     param("setting.thermal", 1002, None, "Thermal setting Ir as a fraction of In (rms)", |p| p.setting_thermal, |p, v| p.setting_thermal = v, Closed(0.7, 1.0)),
     param("setting.instantaneous", 1003, None, "Instantaneous setting Ii as a multiple of In (rms at 50 Hz)", |p| p.setting_instantaneous, |p, v| p.setting_instantaneous = v, Closed(2.0, 20.0)),
@@ -254,7 +297,6 @@ pub static VARIABLES: &[Variable] = &[
     },
     param("calibration.temperature", 1005, Some("K"), "Ambient temperature at which the settings are calibrated (IEC 60947-2: 40 degC)", |p| p.calibration_temperature, |p, v| p.calibration_temperature = v, Closed(223.15, 373.15)),
     param("calibration.steady_trip_ratio", 1006, None, "Multiple of Ir at which the bimetal releases in steady state at the calibration temperature", |p| p.steady_trip_ratio, |p, v| p.steady_trip_ratio = v, Closed(1.05, 1.3)),
-    param("contact.force", 1010, Some("N"), "Contact force F_K of the closed contacts (paper: 19 N)", |p| p.contact_force, |p, v| p.contact_force = v, Positive),
     param("contact.xi", 1011, None, "Contact coefficient xi of Eq. (15) (paper: 0.46)", |p| p.contact.xi, |p, v| p.contact.xi = v, Closed(0.05, 1.0)),
     param("contact.hardness", 1012, Some("Pa"), "Brinell hardness H_B of the contact material (paper: 900 N/mm2)", |p| p.contact.hardness, |p, v| p.contact.hardness = v, Positive),
     param("contact.area", 1013, Some("m2"), "Apparent contact area S at point K", |p| p.contact.apparent_area, |p, v| p.contact.apparent_area = v, Positive),
@@ -263,19 +305,18 @@ pub static VARIABLES: &[Variable] = &[
     param("path.resistance", 1020, Some("Ohm"), "Resistance of terminals, busbars and braid at 20 degC", |p| p.path_resistance, |p, v| p.path_resistance = v, Positive),
     param("bimetal.resistance", 1021, Some("Ohm"), "Resistance of the directly heated bimetal at 20 degC", |p| p.bimetal_resistance, |p, v| p.bimetal_resistance = v, Closed(0.0, 1.0)),
     param("resistance.tempco", 1022, Some("1/K"), "Temperature coefficient of path and bimetal resistance", |p| p.resistance_tempco, |p, v| p.resistance_tempco = v, Closed(0.0, 0.01)),
-    param("bimetal.length", 1030, Some("m"), "Free length l of the bimetal strip", |p| p.bimetal.length, |p, v| p.bimetal.length = v, Positive),
     param("bimetal.width", 1031, Some("m"), "Width b of the bimetal strip", |p| p.bimetal.width, |p, v| p.bimetal.width = v, Positive),
     param("bimetal.thickness", 1032, Some("m"), "Thickness delta of the bimetal strip", |p| p.bimetal.thickness, |p, v| p.bimetal.thickness = v, Positive),
     param("bimetal.specific_deflection", 1033, Some("1/K"), "Specific thermal deflection k, Eq. (11)", |p| p.bimetal.specific_deflection, |p, v| p.bimetal.specific_deflection = v, Positive),
     param("bimetal.youngs_modulus", 1034, Some("Pa"), "Young's modulus E of the bimetal strip", |p| p.bimetal.youngs_modulus, |p, v| p.bimetal.youngs_modulus = v, Positive),
     param("bimetal.flat_temperature", 1035, Some("K"), "Temperature at which the strip is flat", |p| p.bimetal.flat_temperature, |p, v| p.bimetal.flat_temperature = v, Closed(173.15, 473.15)),
-    param("latch.release_force", 1040, Some("N"), "Load at the trip bar that releases the latch", |p| p.latch_release_force, |p, v| p.latch_release_force = v, Positive),
+    param("latch.release_force", 1040, Some("N"), "Bimetal push at which the mechanism releases the latch in quasi-static creep (a property of the mechanism model, used by the thermal calibration)", |p| p.latch_release_force, |p, v| p.latch_release_force = v, Positive),
+    param("latch.release_travel", 1041, Some("m"), "Travel of the bimetal tip from first touch of the trip bar to latch release (a property of the mechanism model, used by the thermal calibration)", |p| p.latch_release_travel, |p, v| p.latch_release_travel = v, Closed(0.0, 0.01)),
     param("magnet.turns", 1050, None, "Turns of the release winding (1: the busbar passes once)", |p| p.magnet.turns, |p, v| p.magnet.turns = v, Closed(1.0, 100.0)),
     param("magnet.pole_area", 1051, Some("m2"), "Area S of each pole face, Eq. (10)", |p| p.magnet.pole_area, |p, v| p.magnet.pole_area = v, Positive),
     param("magnet.iron_length", 1052, Some("m"), "Mean iron path length of core and armature", |p| p.magnet.iron_length, |p, v| p.magnet.iron_length = v, Positive),
     param("magnet.mu_r", 1053, None, "Initial relative permeability of the iron (paper: 1000)", |p| p.magnet.mu_r, |p, v| p.magnet.mu_r = v, Closed(1.0, 1e6)),
     param("magnet.saturation", 1054, Some("T"), "Saturation polarisation of the iron", |p| p.magnet.saturation, |p, v| p.magnet.saturation = v, Positive),
-    param("armature.gap", 1055, Some("m"), "Each of the two armature air gaps at rest", |p| p.armature_gap, |p, v| p.armature_gap = v, Positive),
     param("thermal.capacity.conductor", 1060, Some("J/K"), "Heat capacity of the conductor node", |p| p.thermal.capacity[CONDUCTOR], |p, v| p.thermal.capacity[CONDUCTOR] = v, Positive),
     param("thermal.capacity.bimetal", 1061, Some("J/K"), "Heat capacity of the bimetal node", |p| p.thermal.capacity[BIMETAL], |p, v| p.thermal.capacity[BIMETAL] = v, Positive),
     param("thermal.capacity.case", 1062, Some("J/K"), "Heat capacity of the case node", |p| p.thermal.capacity[CASE], |p, v| p.thermal.capacity[CASE] = v, Positive),
@@ -287,10 +328,25 @@ pub static VARIABLES: &[Variable] = &[
     param("thermal.to_ambient.conductor", 1074, Some("W/K"), "Conductance conductor to ambient (through the cables)", |p| p.thermal.to_ambient[CONDUCTOR], |p, v| p.thermal.to_ambient[CONDUCTOR] = v, Closed(0.0, 1e3)),
     param("thermal.to_ambient.case", 1075, Some("W/K"), "Conductance case to ambient", |p| p.thermal.to_ambient[CASE], |p, v| p.thermal.to_ambient[CASE] = v, Closed(0.0, 1e3)),
     param("thermal.to_ambient.handle", 1076, Some("W/K"), "Conductance handle to ambient", |p| p.thermal.to_ambient[HANDLE], |p, v| p.thermal.to_ambient[HANDLE] = v, Closed(0.0, 1e3)),
+    typed_param("flexible", 1100, ValueType::Boolean, "Flexible bodies as in the mechanism model (true: the paper's 'considering structure flexibility'); false makes every body rigid except the bimetal", |p| if p.flexible { 1.0 } else { 0.0 }, |p, v| p.flexible = v != 0.0, Closed(0.0, 1.0)),
+    typed_param("flex.modes", 1101, ValueType::Integer, "Retained fixed-interface (Craig-Bampton) modes per flexible body", |p| f64::from(p.flex_modes), |p, v| p.flex_modes = v as u32, Closed(1.0, 12.0)),
+    param("solver.rtol", 1102, None, "Relative tolerance of the mechanism integrator's error control", |p| p.solver_rtol, |p, v| p.solver_rtol = v, Closed(1e-10, 1e-2)),
+    param("solver.rho_inf", 1103, None, "Spectral radius at infinity of the generalized-alpha integrator (1: no numerical damping)", |p| p.solver_rho_inf, |p, v| p.solver_rho_inf = v, Closed(0.0, 1.0)),
+    param("arc.electrode_voltage", 1110, Some("V"), "Sum of anode and cathode falls at the contact roots (DESIGN 5.6: 20 V)", |p| p.arc.u_electrode, |p, v| p.arc.u_electrode = v, Closed(0.0, 200.0)),
+    param("arc.column_field", 1111, Some("V/m"), "Field strength of the arc column", |p| p.arc.e_column, |p, v| p.arc.e_column = v, Closed(0.0, 1e5)),
+    param("arc.plate_voltage", 1112, Some("V"), "Voltage added by each splitter-plate gap (DESIGN 5.6: 25 V)", |p| p.arc.u_plate, |p, v| p.arc.u_plate = v, Closed(0.0, 200.0)),
+    typed_param("arc.plates", 1113, ValueType::Integer, "Number of splitter-plate gaps the arc is divided into (DESIGN 5.6: 10-12)", |p| f64::from(p.arc.plates), |p, v| p.arc.plates = v as u32, Closed(0.0, 40.0)),
+    param("arc.time_constant", 1114, Some("s"), "Time constant of the first-order lag of the arc voltage", |p| p.arc.tau, |p, v| p.arc.tau = v, Closed(1e-7, 1e-2)),
+    param("arc.min_gap", 1115, Some("m"), "Minimum contact gap for extinction at a current zero", |p| p.arc.min_gap, |p, v| p.arc.min_gap = v, Closed(0.0, 0.05)),
+    param("arc.min_current", 1116, Some("A"), "Minimum arc current: no arc below it, re-strike above it through an open pole", |p| p.arc.min_arc_current, |p, v| p.arc.min_arc_current = v, Closed(1e-3, 100.0)),
     calculated("calibration.tripbar_gap", 2001, Some("m"), "Dial gap between bimetal tip and trip bar, calibrated from Ir", |b| Real(b.calibration().tripbar_gap)),
     calculated("calibration.armature_preload", 2002, Some("N"), "Preload of the armature return spring, calibrated from Ii", |b| Real(b.calibration().armature_preload)),
     calculated("calibration.magnetic_threshold", 2003, Some("A"), "Peak current at which the armature moves (sqrt(2) Ii)", |b| Real(b.calibration().magnetic_threshold)),
     calculated("calibration.bimetal_trip_temperature", 2004, Some("K"), "Bimetal temperature at which the thermal release acts", |b| Real(b.calibration().bimetal_trip_temperature)),
+    calculated("calibration.contact_force", 2005, Some("N"), "Contact force F_K of the closed mechanism without current (contact-spring over-travel; paper: 19 N)", |b| Real(b.mechanism().closed_contact_force())),
+    calculated("bimetal.length", 2006, Some("m"), "Free length l of the bimetal strip (geometry of the mechanism model)", |b| Real(b.params().bimetal.length)),
+    calculated("armature.gap", 2007, Some("m"), "Each of the two armature air gaps at rest (geometry of the mechanism model)", |b| Real(b.params().armature_gap)),
+    calculated("calibration.blow_open_current", 2008, Some("A"), "Current above which the electrodynamic force reaches half the closed contact force and the mechanism is integrated", |b| Real(b.blow_open_current())),
 ];
 
 fn saturating_i32(n: u64) -> i32 {
@@ -351,7 +407,12 @@ mod tests {
         for v in VARIABLES {
             if let Access::Param { get, set, .. } = v.access {
                 let mut p = Params::default();
-                let x = get(&p) * 1.01 + 1e-9;
+                let x = match v.ty {
+                    ValueType::Real => get(&p) * 1.01 + 1e-9,
+                    // Boolean: the other value; Integer: one more
+                    ValueType::Boolean => 1.0 - get(&p),
+                    ValueType::Integer => get(&p) + 1.0,
+                };
                 set(&mut p, x);
                 assert_eq!(get(&p), x, "{}", v.name);
             }

@@ -7,6 +7,48 @@ pub mod serialize;
 
 use crate::breaker::variables::{Access, Range, VARIABLES, VR_CURRENT, Value, ValueType, by_vr};
 use crate::breaker::{AdvanceError, Breaker, BuildError, Event, Params};
+use crate::mbd::model_file::ModelFile;
+use std::path::Path;
+use std::sync::Arc;
+
+/// File name of the mechanism model in the FMU's `resources/`.
+pub const MODEL_FILE: &str = "mccb.toml";
+
+/// The default mechanism model compiled into the library (the same file as `resources/mccb.toml` of
+/// the packaged FMU), used when no resource location is given.
+pub const DEFAULT_MODEL: &str = include_str!("../../fmu/resources/mccb.toml");
+
+/// The mechanism model: `resources/mccb.toml` under `resources` when given, else the built-in default
+/// (the second value then says why, for a log line).
+///
+/// # Errors
+/// [`CosimError::Build`]-like [`CosimError::BadState`] never; [`CosimError::Unsupported`] with the
+/// parse error when the file exists but is invalid or unreadable.
+pub fn load_model(
+    resources: Option<&Path>,
+) -> Result<(Arc<ModelFile>, Option<String>), CosimError> {
+    let bad = |what: String| CosimError::Unsupported(what);
+    match resources {
+        Some(dir) if dir.join(MODEL_FILE).is_file() => {
+            let path = dir.join(MODEL_FILE);
+            let m = ModelFile::load(&path.to_string_lossy())
+                .map_err(|e| bad(format!("mechanism model {}: {e}", path.display())))?;
+            Ok((Arc::new(m), None))
+        }
+        other => {
+            let m = ModelFile::parse(DEFAULT_MODEL)
+                .map_err(|e| bad(format!("built-in mechanism model: {e}")))?;
+            let why = match other {
+                Some(dir) => format!(
+                    "no {MODEL_FILE} in the resource directory {}: using the built-in default mechanism",
+                    dir.display()
+                ),
+                None => "no resource location given: using the built-in default mechanism".into(),
+            };
+            Ok((Arc::new(m), Some(why)))
+        }
+    }
+}
 
 /// The phase of the instance, which decides what may be set.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -84,6 +126,8 @@ impl std::fmt::Display for CosimError {
 /// The driver of one FMU instance.
 #[derive(Clone, Debug)]
 pub struct Simulation {
+    /// The mechanism model the breaker is built from.
+    model: Arc<ModelFile>,
     /// Parameters as set by the user (applied to the model at the end of initialization).
     params: Params,
     /// The model; rebuilt from `params` whenever they change before stepping.
@@ -102,25 +146,19 @@ pub struct Simulation {
     last_successful_time: f64,
 }
 
-impl Default for Simulation {
-    fn default() -> Self {
-        Self::new()
-    }
-}
-
 /// Relative tolerance on comparing communication points with the internal time.
 const TIME_TOLERANCE: f64 = 1e-9;
 
 impl Simulation {
-    /// A new instance with default parameters at t = 0.
+    /// A new instance of `model` with default parameters at t = 0.
     ///
-    /// # Panics
-    /// Never: the default parameters always build (a unit test checks it).
-    #[must_use]
-    pub fn new() -> Self {
+    /// # Errors
+    /// [`CosimError::Build`] when the model does not give a valid breaker with the default parameters.
+    pub fn new(model: Arc<ModelFile>) -> Result<Self, CosimError> {
         let params = Params::default();
-        let breaker = Breaker::new(params.clone()).expect("default parameters build");
-        Self {
+        let breaker = Breaker::new(params.clone(), &model).map_err(CosimError::Build)?;
+        Ok(Self {
+            model,
             params,
             breaker,
             dirty: false,
@@ -129,7 +167,13 @@ impl Simulation {
             stop_time: None,
             terminated: false,
             last_successful_time: 0.0,
-        }
+        })
+    }
+
+    /// The mechanism model.
+    #[must_use]
+    pub fn model(&self) -> &Arc<ModelFile> {
+        &self.model
     }
 
     /// The phase of the instance.
@@ -199,7 +243,8 @@ impl Simulation {
     /// [`CosimError::Build`] when the parameters do not give a valid model.
     pub fn rebuild_if_dirty(&mut self) -> Result<(), CosimError> {
         if self.dirty {
-            let mut b = Breaker::new(self.params.clone()).map_err(CosimError::Build)?;
+            let mut b =
+                Breaker::new(self.params.clone(), &self.model).map_err(CosimError::Build)?;
             b.state.current = self.breaker.state.current;
             self.breaker = b;
             self.dirty = false;
@@ -229,7 +274,7 @@ impl Simulation {
             .ok_or(CosimError::UnknownVr { vr, ty })?;
         Ok(match var.access {
             Access::Input => Value::Real(self.breaker.state.current),
-            Access::Param { get, .. } => Value::Real(get(&self.params)),
+            Access::Param { get, .. } => var.value_of(get(&self.params)),
             Access::Computed(get) => {
                 self.rebuild_if_dirty()?;
                 get(&self.breaker)
@@ -243,13 +288,19 @@ impl Simulation {
     /// [`CosimError`] for an unknown reference, a variable not settable in the present phase, or a bad
     /// value.
     pub fn set_real(&mut self, vr: u32, x: f64) -> Result<(), CosimError> {
+        self.set_value(vr, ValueType::Real, x)
+    }
+
+    /// Writes a variable of type `ty` (Integer and Boolean values as 0/1 or the integer in `x`).
+    ///
+    /// # Errors
+    /// [`CosimError`] for an unknown reference, a variable not settable in the present phase, or a bad
+    /// value.
+    pub fn set_value(&mut self, vr: u32, ty: ValueType, x: f64) -> Result<(), CosimError> {
         let phase = self.phase;
         let var = by_vr(vr)
-            .filter(|v| v.ty == ValueType::Real)
-            .ok_or(CosimError::UnknownVr {
-                vr,
-                ty: ValueType::Real,
-            })?;
+            .filter(|v| v.ty == ty)
+            .ok_or(CosimError::UnknownVr { vr, ty })?;
         let bad = |expected: &str| CosimError::BadValue {
             name: var.name,
             value: x,
@@ -362,7 +413,7 @@ impl Simulation {
                 Ok(())
             }
             Err(e) => {
-                let AdvanceError::Melting { time, .. } = e;
+                let (AdvanceError::Melting { time, .. } | AdvanceError::Mechanism { time, .. }) = e;
                 self.time = time;
                 self.last_successful_time = time;
                 self.terminated = true;
@@ -372,7 +423,7 @@ impl Simulation {
     }
 
     /// d unknown / d current: the partial derivative of an output with respect to the input current at
-    /// the present state (exact for `voltage` and `resistance`, central differences for the others).
+    /// the present state (central differences of the output's algebraic law at the frozen state).
     ///
     /// # Errors
     /// [`CosimError`] when `unknown` is not a Real output or `known` is not the input `current`.
@@ -394,8 +445,7 @@ impl Simulation {
             })?;
         self.rebuild_if_dirty()?;
         Ok(match var.name {
-            "voltage" => self.breaker.resistance(),
-            "resistance" => 0.0,
+            "voltage" => self.breaker.dvoltage_dcurrent(),
             _ if !var.depends_on_current => 0.0,
             _ => {
                 let Access::Computed(get) = var.access else {
@@ -417,8 +467,12 @@ impl Simulation {
     }
 
     /// Back to the state right after instantiation (default parameters, t = 0).
-    pub fn reset(&mut self) {
-        *self = Self::new();
+    ///
+    /// # Errors
+    /// [`CosimError::Build`] never for a model that instantiated (the defaults built then).
+    pub fn reset(&mut self) -> Result<(), CosimError> {
+        *self = Self::new(self.model.clone())?;
+        Ok(())
     }
 
     /// All parameter values in table order (for serialization).
@@ -437,15 +491,19 @@ impl Simulation {
 mod tests {
     use super::*;
 
+    fn sim() -> Simulation {
+        Simulation::new(load_model(None).unwrap().0).unwrap()
+    }
+
     #[test]
     fn default_parameters_build() {
-        let s = Simulation::new();
+        let s = sim();
         assert!(s.breaker().calibration().tripbar_gap > 0.0);
     }
 
     #[test]
     fn bad_step_arguments_change_nothing() {
-        let mut s = Simulation::new();
+        let mut s = sim();
         s.setup_experiment(0.0, Some(1.0)).unwrap();
         s.exit_initialization().unwrap();
         assert!(s.do_step(0.0, 0.0).is_err());
@@ -460,7 +518,7 @@ mod tests {
 
     #[test]
     fn fixed_parameters_are_locked_after_initialization_but_ambient_is_tunable() {
-        let mut s = Simulation::new();
+        let mut s = sim();
         s.set_real(1002, 0.8).unwrap();
         assert!(s.set_real(1002, 0.5).is_err(), "out of range");
         s.exit_initialization().unwrap();
@@ -476,7 +534,7 @@ mod tests {
 
     #[test]
     fn voltage_derivative_is_the_resistance_and_matches_finite_differences() {
-        let mut s = Simulation::new();
+        let mut s = sim();
         s.exit_initialization().unwrap();
         s.set_real(1, 500.0).unwrap();
         let dv = s.directional_derivative(201, 1).unwrap();
@@ -484,9 +542,24 @@ mod tests {
             Value::Real(r) => r,
             _ => unreachable!(),
         };
-        assert_eq!(dv, r);
+        // above R: the contact force falls with i, the constriction resistance rises
+        assert!(dv > r && dv < 1.05 * r, "{dv} {r}");
+        // against central differences of the outputs themselves: the Holm force exactly (the
+        // probe differentiates the same function), the voltage up to the contact force's own
+        // dependence on i, which dvoltage/di leaves out
+        let at = |s: &mut Simulation, vr: u32, i: f64| {
+            s.set_real(1, i).unwrap();
+            match s.get(vr, ValueType::Real).unwrap() {
+                Value::Real(x) => x,
+                _ => unreachable!(),
+            }
+        };
+        let d = 1e-2;
+        let fd_v = (at(&mut s, 201, 500.0 + d) - at(&mut s, 201, 500.0 - d)) / (2.0 * d);
+        let fd_h = (at(&mut s, 101, 500.0 + d) - at(&mut s, 101, 500.0 - d)) / (2.0 * d);
+        s.set_real(1, 500.0).unwrap();
         let dholm = s.directional_derivative(101, 1).unwrap();
-        let k = s.breaker().holm_force() / 500.0_f64.powi(2);
-        assert!((dholm - 2.0 * k * 500.0).abs() < 1e-6 * dholm);
+        assert!((dholm - fd_h).abs() < 1e-5 * dholm, "{dholm} {fd_h}");
+        assert!((dv - fd_v).abs() < 1e-6 * dv, "{dv} {fd_v}");
     }
 }

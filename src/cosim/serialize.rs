@@ -3,7 +3,7 @@
 //! ```text
 //! offset  size  field
 //! 0       8     magic "FLXTRIP\0"
-//! 8       4     format version (u32) = 1
+//! 8       4     format version (u32) = 2
 //! 12      32    SHA-256 of modelDescription.xml (a state of another interface is refused)
 //! 44      8     payload length n (u64)
 //! 52      n     payload: little-endian fields, see `write_payload`
@@ -11,16 +11,21 @@
 //! ```
 //! Reading is parsing untrusted input: every length is checked before it is used, every value is
 //! validated like a user-set value, and the model is rebuilt from the parameters rather than trusted.
+//! The mechanism's state (held configuration, integrator state with its reused factorization) is a
+//! length-prefixed JSON document inside the payload (exact for f64: shortest round-trip formatting),
+//! checked against the rebuilt mechanism's dimensions.
 
 use super::{CosimError, Phase, Simulation};
 use crate::breaker::TripCause;
+use crate::breaker::mechanism::MechState;
 use crate::breaker::variables::{Access, VARIABLES};
+use crate::physics::arc::ArcPhase;
 use crate::physics::thermal::NODES;
 use sha2::{Digest, Sha256};
 
 const MAGIC: &[u8; 8] = b"FLXTRIP\0";
 /// Version of the payload layout; bump on every change.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 const HEADER: usize = 8 + 4 + 32 + 8;
 
 fn fnv1a(bytes: &[u8]) -> u64 {
@@ -123,6 +128,24 @@ impl Simulation {
         put_f64(&mut payload, s.current_derivative);
         payload.extend_from_slice(&s.steps.to_le_bytes());
         payload.extend_from_slice(&s.rejected.to_le_bytes());
+        payload.push(s.wake_cause as u8);
+        let a = &s.arc;
+        payload.push(match a.phase {
+            ArcPhase::Closed => 0,
+            ArcPhase::Arcing => 1,
+            ArcPhase::Open => 2,
+        });
+        put_f64(&mut payload, a.magnitude);
+        put_f64(&mut payload, a.since_ignition);
+        put_f64(&mut payload, a.in_plates.unwrap_or(f64::NAN));
+        put_f64(&mut payload, a.energy);
+        put_f64(&mut payload, a.duration);
+        payload.extend_from_slice(&a.restrikes.to_le_bytes());
+        payload.push(u8::from(s.restrike_logged));
+        // a plain data structure of numbers: serializing it cannot fail
+        let mech = serde_json::to_vec(&self.breaker.mechanism_state()).unwrap_or_default();
+        payload.extend_from_slice(&(mech.len() as u64).to_le_bytes());
+        payload.extend_from_slice(&mech);
 
         let mut out = Vec::with_capacity(HEADER + payload.len() + 8);
         out.extend_from_slice(MAGIC);
@@ -134,12 +157,12 @@ impl Simulation {
         out
     }
 
-    /// Parses a serialized state into a new simulation.
+    /// Parses a serialized state into a new simulation of this simulation's mechanism model.
     ///
     /// # Errors
     /// [`CosimError::BadState`] for anything malformed: wrong magic, version or interface, wrong length,
     /// checksum mismatch, out-of-range values; [`CosimError::Build`] when the parameters do not build.
-    pub fn deserialize(bytes: &[u8]) -> Result<Self, CosimError> {
+    pub fn deserialize(&self, bytes: &[u8]) -> Result<Self, CosimError> {
         let bad = |m: String| CosimError::BadState(m);
         if bytes.len() < HEADER + 8 {
             return Err(bad(format!(
@@ -187,11 +210,11 @@ impl Simulation {
             bytes: payload,
             at: 0,
         };
-        let mut sim = Simulation::new();
+        let mut sim = Simulation::new(self.model.clone())?;
         for var in VARIABLES {
             if let Access::Param { .. } = var.access {
                 let x = r.f64()?;
-                sim.set_real(var.vr, x)
+                sim.set_value(var.vr, var.ty, x)
                     .map_err(|e| bad(format!("serialized state: {e}")))?;
             }
         }
@@ -228,6 +251,40 @@ impl Simulation {
         s.current_derivative = r.finite("current derivative")?;
         s.steps = r.u64()?;
         s.rejected = r.u64()?;
+        let cause = r.u8()?;
+        s.wake_cause = TripCause::from_code(i32::from(cause))
+            .ok_or_else(|| bad(format!("serialized state: wake cause {cause} unknown")))?;
+        let a = &mut s.arc;
+        a.phase = match r.u8()? {
+            0 => ArcPhase::Closed,
+            1 => ArcPhase::Arcing,
+            2 => ArcPhase::Open,
+            x => return Err(bad(format!("serialized state: arc phase {x} unknown"))),
+        };
+        a.magnitude = r.finite("arc voltage")?;
+        a.since_ignition = r.finite("time since ignition")?;
+        let tp = r.f64()?;
+        a.in_plates = if tp.is_nan() {
+            None
+        } else if tp.is_finite() && tp >= 0.0 {
+            Some(tp)
+        } else {
+            return Err(bad(format!("serialized state: plate time {tp} invalid")));
+        };
+        a.energy = r.finite("arc energy")?;
+        a.duration = r.finite("arc duration")?;
+        let mut rs = [0u8; 4];
+        rs.copy_from_slice(r.take(4)?);
+        a.restrikes = u32::from_le_bytes(rs);
+        s.restrike_logged = r.flag("re-strike logged")?;
+        let m = usize::try_from(r.u64()?)
+            .map_err(|_| bad("mechanism state length does not fit in memory".into()))?;
+        let text = r.take(m)?;
+        let ms: MechState = serde_json::from_slice(text)
+            .map_err(|e| bad(format!("serialized state: mechanism state: {e}")))?;
+        sim.breaker
+            .restore_mechanism(ms)
+            .map_err(|e| bad(format!("serialized state: {e}")))?;
         if r.at != payload.len() {
             return Err(bad(format!(
                 "serialized state: {} trailing payload bytes",
@@ -243,7 +300,7 @@ mod tests {
     use super::*;
 
     fn stepped() -> Simulation {
-        let mut s = Simulation::new();
+        let mut s = Simulation::new(crate::cosim::load_model(None).unwrap().0).unwrap();
         s.setup_experiment(0.0, Some(100.0)).unwrap();
         s.set_real(1002, 0.9).unwrap();
         s.exit_initialization().unwrap();
@@ -255,7 +312,7 @@ mod tests {
     #[test]
     fn round_trip_continues_bit_identically() {
         let mut a = stepped();
-        let mut b = Simulation::deserialize(&a.serialize()).unwrap();
+        let mut b = a.deserialize(&a.serialize()).unwrap();
         assert_eq!(b.serialize(), a.serialize());
         for k in 1..10 {
             let t = 10.0 * f64::from(k);
@@ -267,21 +324,26 @@ mod tests {
     }
 
     #[test]
-    fn every_truncation_and_every_flipped_byte_is_rejected() {
-        let bytes = stepped().serialize();
-        for n in 0..bytes.len() {
-            assert!(
-                Simulation::deserialize(&bytes[..n]).is_err(),
-                "truncated to {n}"
-            );
+    fn truncations_and_flipped_bytes_are_rejected() {
+        let sim = stepped();
+        let bytes = sim.serialize();
+        // every byte of the header and the fixed-layout fields, then a stride through the mechanism's
+        // document (tens of kB), and the checksum
+        let fixed = HEADER + 1200;
+        let picks: Vec<usize> = (0..fixed.min(bytes.len()))
+            .chain((fixed..bytes.len()).step_by(61))
+            .chain(bytes.len().saturating_sub(8)..bytes.len())
+            .collect();
+        for &n in &picks {
+            assert!(sim.deserialize(&bytes[..n]).is_err(), "truncated to {n}");
         }
-        for k in 0..bytes.len() {
+        for &k in &picks {
             let mut b = bytes.clone();
             b[k] ^= 0x5a;
-            assert!(Simulation::deserialize(&b).is_err(), "flipped byte {k}");
+            assert!(sim.deserialize(&b).is_err(), "flipped byte {k}");
         }
         let mut longer = bytes.clone();
         longer.push(0);
-        assert!(Simulation::deserialize(&longer).is_err());
+        assert!(sim.deserialize(&longer).is_err());
     }
 }

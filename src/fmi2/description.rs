@@ -21,22 +21,33 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
     ("logAll", "All messages"),
 ];
 
-/// Units: (name, SI base-unit exponents kg m s A K, display units (name, factor, offset)).
+/// Units: (name, SI base-unit exponents kg m s A K, display units (name, factor, offset)); `rad` gets
+/// the base unit rad = 1.
 type UnitRow = (&'static str, [i32; 5], &'static [(&'static str, f64, f64)]);
 const UNITS: &[UnitRow] = &[
     ("A", [0, 0, 0, 1, 0], &[("kA", 1e-3, 0.0)]),
     ("A2.s", [0, 0, 1, 2, 0], &[("kA2.s", 1e-6, 0.0)]),
+    ("J", [1, 2, -2, 0, 0], &[]),
     ("J/K", [1, 2, -2, 0, -1], &[]),
     ("K", [0, 0, 0, 0, 1], &[("degC", 1.0, -273.15)]),
     ("m", [0, 1, 0, 0, 0], &[("mm", 1e3, 0.0)]),
+    ("m/s", [0, 1, -1, 0, 0], &[]),
+    ("m/s2", [0, 1, -2, 0, 0], &[]),
     ("m2", [0, 2, 0, 0, 0], &[("mm2", 1e6, 0.0)]),
     ("N", [1, 1, -2, 0, 0], &[]),
+    ("N.m", [1, 2, -2, 0, 0], &[]),
     ("Ohm", [1, 2, -3, -2, 0], &[("mOhm", 1e3, 0.0)]),
     ("Ohm.m", [1, 3, -3, -2, 0], &[]),
     ("Pa", [1, -1, -2, 0, 0], &[("N/mm2", 1e-6, 0.0)]),
+    (
+        "rad",
+        [0, 0, 0, 0, 0],
+        &[("deg", 57.295_779_513_082_32, 0.0)],
+    ),
     ("s", [0, 0, 1, 0, 0], &[("ms", 1e3, 0.0)]),
     ("T", [1, 0, -2, -1, 0], &[]),
     ("V", [1, 2, -3, -1, 0], &[]),
+    ("V/m", [1, 1, -3, -1, 0], &[]),
     ("W/K", [1, 2, -3, 0, -1], &[]),
     ("1/K", [0, 0, 0, 0, -1], &[]),
 ];
@@ -46,6 +57,7 @@ fn default_display_unit(unit: &str) -> Option<&'static str> {
     match unit {
         "K" => Some("degC"),
         "m" => Some("mm"),
+        "rad" => Some("deg"),
         _ => None,
     }
 }
@@ -60,6 +72,11 @@ fn simple_type(unit: &str) -> Option<(&'static str, &'static str)> {
         "K" => ("Temperature", "ThermodynamicTemperature"),
         "m" => ("Length", "Length"),
         "s" => ("Time", "Time"),
+        "rad" => ("Angle", "Angle"),
+        "m/s" => ("Velocity", "Velocity"),
+        "m/s2" => ("Acceleration", "Acceleration"),
+        "N.m" => ("Torque", "Torque"),
+        "J" => ("Energy", "Energy"),
         _ => return None,
     })
 }
@@ -153,6 +170,8 @@ struct BaseUnit {
     a: i32,
     #[serde(rename = "@K", skip_serializing_if = "is_zero")]
     k: i32,
+    #[serde(rename = "@rad", skip_serializing_if = "is_zero")]
+    rad: i32,
 }
 
 fn is_zero(x: &i32) -> bool {
@@ -441,6 +460,7 @@ fn describe(guid: String) -> ModelDescription {
                         s: e[2],
                         a: e[3],
                         k: e[4],
+                        rad: i32::from(name == "rad"),
                     },
                     display: display
                         .iter()

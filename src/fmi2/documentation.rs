@@ -47,17 +47,26 @@ pub fn index_html(extra: &str) -> String {
 </head><body>
 <h1>FlexTrip {version}</h1>
 <p>An FMI 2.0 Co-Simulation model of one pole of a 160 A / 400 V thermal-magnetic moulded-case circuit
-breaker. The pole current is the input. Inside: a four-node thermal network (conductor path, bimetal,
-case, handle) with Joule heating of the path, the Holm constriction resistance of the closed contacts
-and the directly heated bimetal; the cantilevered bimetal's thermal bending against the trip bar
-(Eq. (11) of Xu et al. 2015); the clapper magnetic release with a saturating iron circuit (Eq. (10));
-the Holm repulsion of the closed contacts (Eq. (15)). The settings Ir and Ii are calibrated at
-initialization into the trip-bar gap and the armature spring preload.</p>
-<p><b>Present scope.</b> The latch release is decided quasi-statically: thermal when the bimetal's push
-reaches the latch release load, magnetic when the armature pull at its rest gap reaches its preload.
-The opening mechanism (the rigid-flexible multibody linkage), the contact opening, the loop force and
-the arc are not in this version: after release the contacts stay closed, and <code>voltage</code> is
-the drop across the closed pole.</p>
+breaker, after Xu et al. 2015 (rigid-flexible trip mechanism). The pole current is the input.</p>
+<ul>
+<li><b>Mechanism</b>: the planar trip mechanism of <code>resources/mccb.toml</code> (cradle, latch, toggle
+links, main shaft, moving contact arm, armature, bimetal; a multibody model file that can be edited or
+replaced) integrated by generalized-alpha with events for latch release, contact separation and the open
+stop. Flexible bodies (Craig-Bampton modes in a floating frame) as the file declares them, or all rigid
+with <code>flexible = false</code>; the bimetal is a flexible cantilever in both cases.</li>
+<li><b>Loads from the current</b>: the clapper armature's pull with a saturating iron circuit (Eq. (10))
+against its return spring, whose preload is calibrated from Ii; the Holm repulsion at the contact point
+with the mechanism's contact force (Eq. (15)); the loop force by Biot-Savart over the conductor path,
+tabulated over the contact angle and projected onto the arm's modes (Eq. (16)); the bimetal's thermal
+curvature (Eq. (11)) from a four-node thermal network (conductor path, bimetal, case, handle) with the
+Holm constriction resistance. The dial gap between bimetal and trip bar is calibrated from Ir.</li>
+<li><b>Arc</b>: from contact separation, electrode falls plus column plus splitter plates with a
+first-order lag, extinction at a current zero once the gap exceeds its minimum, re-strike when current
+flows through the open pole. <code>voltage</code> and <code>resistance</code> follow it.</li>
+<li><b>Modes</b>: while latched and closed with the loads below what moves anything, the mechanism is held
+in static equilibrium (re-solved when the bimetal pushes: quasi-static creep), so hour-long thermal runs
+take large steps; it is integrated in time from the instant a load exceeds its threshold.</li>
+</ul>
 <h2>Capabilities</h2>
 <ul><li>Co-Simulation, variable communication step size, first-order input derivative of
 <code>current</code> used inside the step (canInterpolateInputs)</li>

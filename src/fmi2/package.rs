@@ -18,6 +18,60 @@ pub struct PackageInput {
     pub resources: PathBuf,
     /// Directory whose files are added to `documentation/` beside the generated index.html.
     pub documentation: PathBuf,
+    /// Optional directory of figures with a `plots.json` list `[{"file": "x.png", "caption": "..."}]`:
+    /// the figures go into `documentation/` and index.html shows them with their captions.
+    pub plots: Option<PathBuf>,
+}
+
+#[derive(serde::Deserialize)]
+struct Plot {
+    file: String,
+    caption: String,
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// The figures of `dir` (per its plots.json) as archive entries and the HTML that shows them.
+/// Archive entries: (name in the archive, bytes).
+type Entries = Vec<(String, Vec<u8>)>;
+
+fn plots(dir: &Path) -> Result<(Entries, String), String> {
+    let list = dir.join("plots.json");
+    let text = std::fs::read_to_string(&list).map_err(io(&list))?;
+    let plots: Vec<Plot> =
+        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", list.display()))?;
+    let mut entries = Vec::new();
+    let mut html = String::from("<h2>Results</h2>\n");
+    for p in &plots {
+        let ok = !p.file.is_empty()
+            && p.file
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "._-".contains(c))
+            && !p.file.starts_with('.');
+        if !ok {
+            return Err(format!(
+                "{}: figure file name '{}' must be a plain file name",
+                list.display(),
+                p.file
+            ));
+        }
+        let path = dir.join(&p.file);
+        entries.push((
+            format!("documentation/{}", p.file),
+            std::fs::read(&path).map_err(io(&path))?,
+        ));
+        html.push_str(&format!(
+            "<figure><img src=\"{0}\" alt=\"{1}\" style=\"max-width:100%\"><figcaption>{1}</figcaption></figure>\n",
+            esc(&p.file),
+            esc(&p.caption)
+        ));
+    }
+    Ok((entries, html))
 }
 
 fn files_under(dir: &Path, prefix: &str, out: &mut Vec<(String, PathBuf)>) -> std::io::Result<()> {
@@ -48,6 +102,10 @@ fn io(what: &Path) -> impl Fn(std::io::Error) -> String + '_ {
 /// # Errors
 /// I/O errors, with the path, as a message.
 pub fn write_fmu(input: &PackageInput, out: &Path) -> Result<(), String> {
+    let (figures, extra) = match &input.plots {
+        Some(dir) => plots(dir)?,
+        None => (Vec::new(), String::new()),
+    };
     let mut entries: Vec<(String, Vec<u8>)> = vec![
         (
             "modelDescription.xml".into(),
@@ -59,9 +117,10 @@ pub fn write_fmu(input: &PackageInput, out: &Path) -> Result<(), String> {
         ),
         (
             "documentation/index.html".into(),
-            index_html("").into_bytes(),
+            index_html(&extra).into_bytes(),
         ),
     ];
+    entries.extend(figures);
     let mut files = Vec::new();
     files_under(&input.resources, "resources/", &mut files).map_err(io(&input.resources))?;
     files_under(&input.documentation, "documentation/", &mut files)

@@ -108,17 +108,32 @@ pub extern "C" fn fmi2Instantiate(
                 Err(m) => return fail(m),
             },
         };
+        let (model, note) = match crate::cosim::load_model(resources.as_deref()) {
+            Ok(m) => m,
+            Err(e) => return fail(e.to_string()),
+        };
+        let sim = match Simulation::new(model) {
+            Ok(s) => s,
+            Err(e) => return fail(e.to_string()),
+        };
         let inst = Instance {
             name: cname.clone(),
             callbacks,
             logging_on: logging_on != fmi2False,
             categories: [true; LOG_CATEGORIES.len()],
             state: State::Instantiated,
-            sim: Simulation::new(),
+            sim,
             resources,
             snapshots: Vec::new(),
             last_step_status: fmi2Status::fmi2OK,
         };
+        if let Some(why) = note {
+            inst.log(
+                fmi2Status::fmi2Warning,
+                crate::fmi2::instance::Category::Warning,
+                &format!("fmi2Instantiate: {why}"),
+            );
+        }
         Box::into_raw(Box::new(inst)).cast()
     })
 }
@@ -196,7 +211,7 @@ pub extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
     with_instance(c, "fmi2Reset", mask::RESET, |inst| {
-        inst.sim.reset();
+        inst.sim.reset()?;
         inst.state = State::Instantiated;
         inst.last_step_status = fmi2Status::fmi2OK;
         Ok(fmi2Status::fmi2OK)

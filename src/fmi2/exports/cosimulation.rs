@@ -58,25 +58,63 @@ pub extern "C" fn fmi2GetRealOutputDerivatives(
 
 fn log_events(inst: &mut Instance) {
     for e in inst.sim.drain_events() {
-        let Event::LatchReleased {
-            time,
-            cause,
-            current,
-            force,
-            threshold,
-        } = e;
-        let what = match cause {
-            crate::breaker::TripCause::Magnetic => "armature pull",
-            _ => "bimetal push",
-        };
-        inst.log(
-            fmi2Status::fmi2OK,
-            Category::Events,
-            &format!(
-                "t = {time:.9} s: latch released ({} release): {what} {force:.4} N reached {threshold:.4} N at i = {current:.3} A",
+        let msg = match e {
+            Event::LatchReleased {
+                time,
+                cause,
+                current,
+            } => format!(
+                "t = {time:.9} s: latch released ({} release) at i = {current:.3} A",
                 cause.name()
             ),
-        );
+            Event::MechanismMoving {
+                time,
+                cause,
+                current,
+            } => {
+                let what = match cause {
+                    crate::breaker::TripCause::Magnetic => {
+                        "armature pull above its calibrated preload"
+                    }
+                    crate::breaker::TripCause::Thermal => {
+                        "bimetal push past the latched equilibrium"
+                    }
+                    _ => "electrodynamic force above half the contact force",
+                };
+                format!("t = {time:.9} s: mechanism moving ({what}) at i = {current:.3} A")
+            }
+            Event::ContactSeparated {
+                time,
+                current,
+                blow_open,
+            } => format!(
+                "t = {time:.9} s: contact separation at i = {current:.3} A{}",
+                if blow_open {
+                    " (blown open by the electrodynamic force, latch holding)"
+                } else {
+                    ""
+                }
+            ),
+            Event::ContactsTouched { time } => format!("t = {time:.9} s: contacts touch again"),
+            Event::OpenStop { time, speed } => format!(
+                "t = {time:.9} s: contact arm at the open stop (contact speed {speed:.3} m/s)"
+            ),
+            Event::AtRest { time } => format!("t = {time:.9} s: mechanism at rest, open"),
+            Event::ArcIgnited { time, current } => {
+                format!("t = {time:.9} s: arc ignition at i = {current:.3} A")
+            }
+            Event::OpenedWithoutArc { time } => {
+                format!("t = {time:.9} s: contacts parted below the minimum arc current: no arc")
+            }
+            Event::ArcExtinguished { time, gap } => format!(
+                "t = {time:.9} s: arc extinction at a current zero (gap {:.3} mm)",
+                gap * 1e3
+            ),
+            Event::Restrike { time, current } => format!(
+                "t = {time:.9} s: re-strike: current {current:.3} A through the open pole (logged once)"
+            ),
+        };
+        inst.log(fmi2Status::fmi2OK, Category::Events, &msg);
     }
 }
 

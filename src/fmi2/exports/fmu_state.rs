@@ -141,7 +141,7 @@ pub extern "C" fn fmi2DeSerializeFMUstate(
 ) -> fmi2Status {
     with_instance(c, "fmi2DeSerializeFMUstate", mask::SET_FMU_STATE, |inst| {
         let data = slice(bytes.cast::<u8>(), size, "serializedState")?;
-        let sim = Simulation::deserialize(data)?;
+        let sim = inst.sim.deserialize(data)?;
         store(inst, s, sim)?;
         Ok(fmi2Status::fmi2OK)
     })

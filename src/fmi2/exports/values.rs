@@ -1,7 +1,6 @@
 //! fmi2Get*/fmi2Set* and the directional derivatives.
 
-use crate::breaker::variables::{Value, ValueType, by_vr};
-use crate::cosim::CosimError;
+use crate::breaker::variables::{Value, ValueType};
 use crate::fmi2::boundary::{FmiError, FmiResult, slice, slice_mut, with_instance};
 use crate::fmi2::instance::Instance;
 use crate::fmi2::states::mask;
@@ -116,19 +115,19 @@ pub extern "C" fn fmi2SetReal(
     })
 }
 
-/// Integer and Boolean variables are all outputs: any known reference is not settable.
-fn reject_set(vrs: &[fmi2ValueReference], ty: ValueType) -> FmiResult {
-    match vrs.first() {
-        None => Ok(fmi2Status::fmi2OK),
-        Some(&r) => Err(match by_vr(r).filter(|v| v.ty == ty) {
-            Some(v) => CosimError::NotSettable {
-                name: v.name,
-                reason: "it is an output",
-            },
-            None => CosimError::UnknownVr { vr: r, ty },
-        }
-        .into()),
+/// Sets Integer or Boolean variables (parameters), all or nothing.
+fn set_typed(
+    inst: &mut Instance,
+    vrs: &[fmi2ValueReference],
+    xs: &[f64],
+    ty: ValueType,
+) -> FmiResult {
+    let mut trial = inst.sim.clone();
+    for (&r, &x) in vrs.iter().zip(xs) {
+        trial.set_value(r, ty, x)?;
     }
+    inst.sim = trial;
+    Ok(fmi2Status::fmi2OK)
 }
 
 #[unsafe(no_mangle)]
@@ -136,10 +135,15 @@ pub extern "C" fn fmi2SetInteger(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     n: usize,
-    _value: *const fmi2Integer,
+    value: *const fmi2Integer,
 ) -> fmi2Status {
-    with_instance(c, "fmi2SetInteger", mask::SET, |_| {
-        reject_set(slice(vr, n, "vr")?, ValueType::Integer)
+    with_instance(c, "fmi2SetInteger", mask::SET, |inst| {
+        let vrs = slice(vr, n, "vr")?;
+        let xs: Vec<f64> = slice(value, n, "value")?
+            .iter()
+            .map(|&x| f64::from(x))
+            .collect();
+        set_typed(inst, vrs, &xs, ValueType::Integer)
     })
 }
 
@@ -148,10 +152,15 @@ pub extern "C" fn fmi2SetBoolean(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     n: usize,
-    _value: *const fmi2Boolean,
+    value: *const fmi2Boolean,
 ) -> fmi2Status {
-    with_instance(c, "fmi2SetBoolean", mask::SET, |_| {
-        reject_set(slice(vr, n, "vr")?, ValueType::Boolean)
+    with_instance(c, "fmi2SetBoolean", mask::SET, |inst| {
+        let vrs = slice(vr, n, "vr")?;
+        let xs: Vec<f64> = slice(value, n, "value")?
+            .iter()
+            .map(|&x| if x == fmi2False { 0.0 } else { 1.0 })
+            .collect();
+        set_typed(inst, vrs, &xs, ValueType::Boolean)
     })
 }
 
