@@ -1,5 +1,6 @@
 """The circuit master of scripts/flextrip_tools against the analytic prospective short-circuit current,
-with the closed pole in the loop (DESIGN 5.6 scenario c, before the arc exists)."""
+and the resistance-coupled master with the pole in the loop (the full scenario (c) with the
+voltage-coupled master is test_short_circuit.py)."""
 import math
 import pathlib
 import sys
@@ -20,7 +21,7 @@ def test_exact_rl_step_matches_the_analytic_prospective_current():
     assert worst < 1e-6 * 42e3
 
 
-def test_20_ka_prospective_peak_is_about_42_ka_and_the_closed_pole_barely_changes_it(fmu_path):
+def test_20_ka_prospective_peak_is_about_42_ka_and_the_pole_limits_it(fmu_path):
     src = Source()  # 400 V, 20 kA, pf 0.25, closing at voltage zero
     peak = max(abs(src.prospective(k * 1e-6)) for k in range(20000))
     print(f"prospective peak {peak / 1e3:.2f} kA (IEC 60947-2 peak factor 2.1 -> 42 kA)")
@@ -29,12 +30,12 @@ def test_20_ka_prospective_peak_is_about_42_ka_and_the_closed_pole_barely_change
     res = run(b, src, 0.02, 1e-5)
     got = max(abs(x) for x in res.current)
     r_pole = b.get("resistance")[0]
-    print(f"with the closed pole ({r_pole * 1e3:.3f} mOhm): peak {got / 1e3:.2f} kA; "
-          f"magnetic release at {b.trip_time() * 1e3:.3f} ms")
-    # the pole's resistance (about 0.3 of the source's 5 mOhm) damps the offset: measured 38.3 kA
-    assert 0.9 * peak < got < peak
-    # the armature releases where |i| first reaches sqrt(2) Ii, inside the step that crosses it
+    print(f"resistance-coupled: peak {got / 1e3:.2f} kA; latch release at {b.trip_time() * 1e3:.3f} ms; "
+          f"final pole resistance {r_pole:.3g} Ohm")
+    # the contacts part and the arc limits the current well below the prospective peak
+    assert got < 0.85 * peak
+    # the armature starts to move where |i| first reaches sqrt(2) Ii; the latch releases after it
     threshold = b.get("calibration.magnetic_threshold")[0]
     k = next(k for k, x in enumerate(res.current) if abs(x) >= threshold)
-    assert b.tripped() and res.t[k] - 1e-5 <= b.trip_time() <= res.t[k]
+    assert b.tripped() and b.trip_time() >= res.t[k] - 1e-5
     b.close()

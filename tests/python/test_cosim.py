@@ -18,14 +18,23 @@ def table(t, i):
 def test_simulate_fmu_with_a_dc_table_trips_thermally(fmu_path):
     t = np.array([0.0, 400.0])
     r = simulate_fmu(fmu_path, stop_time=400.0, output_interval=1.0, input=table(t, [3 * IN, 3 * IN]),
-                     output=["trip.tripped", "trip.time", "trip.cause", "temperature.bimetal", "voltage"])
+                     output=["trip.tripped", "trip.time", "trip.cause", "temperature.bimetal", "voltage",
+                             "contact.gap", "arc.active"])
     assert r["trip.tripped"][-1]
     assert r["trip.cause"][-1] == 2
     print(f"3 Ir DC through simulate_fmu: trip at {r['trip.time'][-1]:.2f} s")
     assert 25.0 < r["trip.time"][-1] < 110.0
-    # voltage = i R, R of the order of a mOhm
-    assert 0.3 < r["voltage"][-1] < 1.5
-    assert np.all(np.diff(r["temperature.bimetal"]) >= -1e-9)
+    # before the trip: voltage = i R, R of the order of a mOhm
+    k = int(np.searchsorted(r["time"], r["trip.time"][-1])) - 1
+    assert 0.3 < r["voltage"][k] < 1.5
+    # after it the contacts are apart; the table keeps forcing 480 A DC, so the arc cannot go out at a
+    # current zero and its voltage stands across the pole
+    assert r["contact.gap"][-1] > 5e-3 and r["arc.active"][-1]
+    print(f"after the trip: gap {r['contact.gap'][-1] * 1e3:.2f} mm, arc voltage {r['voltage'][-1]:.1f} V")
+    assert 150.0 < r["voltage"][-1] < 700.0
+    # heating while closed (after the trip the contact resistance no longer heats: the arc's energy goes
+    # into the chute, not the thermal network)
+    assert np.all(np.diff(r["temperature.bimetal"][: k + 1]) >= -1e-9)
 
 
 def test_simulate_fmu_with_a_50_hz_table_heats_like_its_rms_dc(fmu_path):
@@ -116,18 +125,21 @@ def test_reset_and_rerun_gives_the_same_result(make_slave, vrs):
     assert first == second
 
 
-def test_directional_derivative_of_voltage_is_the_pole_resistance(make_slave, vrs):
+def test_directional_derivative_of_voltage_is_about_the_pole_resistance(make_slave, vrs):
     f = initialized(make_slave(), vrs)
     f.setReal([vrs["current"]], [800.0])
     f.doStep(0.0, 1.0)
     dv, dr = f.getDirectionalDerivative([vrs["voltage"], vrs["resistance"]], [vrs["current"]], [1.0])
     r = f.getReal([vrs["resistance"]])[0]
-    assert dv == r and dr == 0.0
-    # against a finite difference of the output itself
-    v0 = f.getReal([vrs["voltage"]])[0]
+    # R, plus the constriction's rise as the electrodynamic force lowers the contact force
+    print(f"dv/di {dv * 1e3:.6f} mOhm, R {r * 1e3:.6f} mOhm, dR/di {dr:.3e} Ohm/A")
+    assert r < dv < 1.05 * r and 0.0 < dr < 1e-3 * r / 800.0 * 100
+    # against finite differences of the outputs themselves
+    v0, r0 = f.getReal([vrs["voltage"], vrs["resistance"]])
     f.setReal([vrs["current"]], [801.0])
-    v1 = f.getReal([vrs["voltage"]])[0]
-    assert abs((v1 - v0) - dv) < 1e-9
+    v1, r1 = f.getReal([vrs["voltage"], vrs["resistance"]])
+    assert abs((v1 - v0) - dv) < 1e-3 * dv
+    assert abs((r1 - r0) - dr) < 1e-2 * abs(dr)
 
 
 def test_input_derivative_is_used_inside_the_step(make_slave, vrs):
