@@ -64,73 +64,69 @@ fn magnetic_trip_opens_the_contacts_and_draws_an_arc() {
         log.iter()
             .any(|e| matches!(e, Event::ContactSeparated { .. }))
     );
-    println!("max angle {:.1} deg", max_angle.to_degrees());
+    let st = b.mechanism().stats();
+    println!(
+        "max angle {:.1} deg; mechanism steps {}, rejected {}, Newton iterations {} over 30 ms",
+        max_angle.to_degrees(),
+        st[0],
+        st[1],
+        st[2]
+    );
 }
 
+/// A 1.2 Ii trip through the cosim driver, saved (serialized) between contact separation and the open
+/// stop, then continued from the restored copy: every output stays bit-identical.
 #[test]
-#[ignore]
-fn debug_trip() {
-    let mut b = Breaker::new(Params::default(), &model()).unwrap();
-    let ii = b.params().ii();
-    let w = 2.0 * std::f64::consts::PI * 50.0;
+fn state_saved_mid_opening_continues_bit_identically() {
+    use flextrip::breaker::variables::{Access, VARIABLES, Value};
+    use flextrip::cosim::Simulation;
+    let mut a = Simulation::new(std::sync::Arc::new(model())).unwrap();
+    a.setup_experiment(0.0, None).unwrap();
+    a.exit_initialization().unwrap();
+    let ii = a.breaker().params().ii();
     let amp = 1.2 * ii * std::f64::consts::SQRT_2;
-    let (mut t, dt) = (0.0, 10e-6);
-    while t < 0.03 {
-        b.state.current = amp * (w * t).sin();
-        b.state.current_derivative = (amp * (w * (t + dt)).sin() - b.state.current) / dt;
-        let r = b.advance(t, t + dt);
-        for e in b.drain_events() {
-            println!("{e:?}");
-        }
-        let k = b.mechanism().st.kin;
-        if (t * 1e5).round() as i64 % 10 == 0 || r.is_err() {
-            println!(
-                "t {:.5} ms mode {:?} angle {:.3} deg gap {:.3} mm v {:.3} armgap {:.3} mm fk {:.2} latched {} push {:.2}",
-                t * 1e3,
-                b.mechanism().st.mode,
-                k.angle.to_degrees(),
-                k.gap * 1e3,
-                k.velocity,
-                k.armature_gap * 1e3,
-                k.contact_force,
-                k.latched,
-                k.bimetal_push
-            );
-        }
-        if let Err(e) = r {
-            println!("{e}");
-            break;
-        }
-        t += dt;
-    }
-}
-
-#[test]
-#[ignore]
-fn debug_thermal() {
-    let p = Params::default();
-    let ir = p.ir();
-    let mut b = Breaker::new(p, &model()).unwrap();
-    println!("gap {:.4} mm", b.calibration().tripbar_gap * 1e3);
+    let w = 2.0 * std::f64::consts::PI * 50.0;
+    let dt = 1e-5;
+    let step = |s: &mut Simulation, t: f64| {
+        s.set_real(1, amp * (w * t).sin()).unwrap();
+        s.set_input_derivative(1, 1, amp * w * (w * t).cos()).unwrap();
+        s.do_step(t, dt).unwrap();
+    };
+    let outputs = |s: &mut Simulation| -> Vec<u64> {
+        VARIABLES
+            .iter()
+            .filter(|v| matches!(v.access, Access::Computed(_)))
+            .map(|v| match s.get(v.vr, v.ty).unwrap() {
+                Value::Real(x) => x.to_bits(),
+                Value::Integer(x) => x as u64,
+                Value::Boolean(x) => u64::from(x),
+            })
+            .collect()
+    };
     let mut t = 0.0;
-    let start = std::time::Instant::now();
-    while t < 600.0 && !b.state.tripped {
-        b.state.current = 3.0 * ir;
-        b.advance(t, t + 1.0).unwrap();
-        t += 1.0;
-        if (t as i64) % 5 == 0 {
-            let k = b.mechanism().st.kin;
-            println!(
-                "t {t} s wall {:.2} s mode {:?} Tb {:.1} push {:.3} N stats {:?}",
-                start.elapsed().as_secs_f64(),
-                b.mechanism().st.mode,
-                b.state.temperatures[1] - 273.15,
-                k.bimetal_push,
-                b.mechanism().stats()
-            );
-        }
+    // until the contacts have parted by 1 mm (between separation and full opening)
+    while a.breaker().mechanism().st.kin.gap < 1e-3 {
+        step(&mut a, t);
+        t += dt;
+        assert!(t < 0.03, "no opening");
     }
-    for e in b.drain_events() {
-        println!("{e:?}");
+    let bytes = a.serialize();
+    let mut b = a.deserialize(&bytes).unwrap();
+    let mut c = a.clone();
+    println!(
+        "saved at t = {:.3} ms, gap {:.3} mm, {} bytes",
+        t * 1e3,
+        a.breaker().mechanism().st.kin.gap * 1e3,
+        bytes.len()
+    );
+    for _ in 0..600 {
+        step(&mut a, t);
+        step(&mut b, t);
+        step(&mut c, t);
+        t += dt;
+        let (oa, ob, oc) = (outputs(&mut a), outputs(&mut b), outputs(&mut c));
+        assert_eq!(oa, ob, "deserialized copy at t = {t}");
+        assert_eq!(oa, oc, "cloned copy at t = {t}");
     }
+    assert!(a.breaker().mechanism().st.kin.gap > 5e-3);
 }

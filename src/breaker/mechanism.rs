@@ -412,8 +412,8 @@ pub struct MechState {
     pub q_held: Vec<f64>,
     /// Topology of the held configuration.
     pub topo_held: Topology,
-    /// Integrator state (meaningful in Dynamic).
-    pub integrator: crate::mbd::State,
+    /// Integrator state: filled by [`Mechanism::snapshot`] (the live state is in the integrator).
+    pub integrator: Option<crate::mbd::State>,
     /// Breaker time since which the dynamic mechanism has been at rest, s (-1 when moving).
     pub quiet_since: f64,
     /// The latch has released.
@@ -445,6 +445,15 @@ pub struct Mechanism {
     armature_threshold: f64,
     /// Free length of the bimetal, m.
     bimetal_length: f64,
+    /// The state of the last checkpoint.
+    backup: Option<Backup>,
+}
+
+/// A checkpoint of the mechanism's state (the integrator's without a valid factorization).
+#[derive(Clone)]
+struct Backup {
+    st: MechState,
+    integ: crate::mbd::State,
 }
 
 fn need<T>(x: Option<T>, what: &str) -> Result<T, MechanismError> {
@@ -593,7 +602,6 @@ impl Mechanism {
             };
             Integrator::new(&mut p, settings)?
         };
-        let integrator = integ.state().clone();
         let mut m = Self {
             sys,
             integ,
@@ -604,7 +612,7 @@ impl Mechanism {
                 t_offset: 0.0,
                 q_held: q0,
                 topo_held: topo,
-                integrator,
+                integrator: None,
                 quiet_since: -1.0,
                 released: false,
                 at_open_stop: false,
@@ -616,6 +624,7 @@ impl Mechanism {
             r_k,
             armature_threshold: f64::INFINITY,
             bimetal_length,
+            backup: None,
         };
         m.settle(0.0, &drive)?;
         m.k0 = m.marker_position(m.ix.k_marker);
@@ -760,7 +769,7 @@ impl Mechanism {
     #[must_use]
     pub fn snapshot(&self) -> MechState {
         let mut s = self.st.clone();
-        s.integrator = self.integ.state().clone();
+        s.integrator = Some(self.integ.state().clone());
         s
     }
 
@@ -775,11 +784,64 @@ impl Mechanism {
                 "the saved mechanism state does not fit this mechanism".into(),
             ));
         }
-        self.integ
-            .set_state(s.integrator.clone())
-            .map_err(MechanismError::Engine)?;
+        let mut s = s;
+        let integ = s.integrator.take().ok_or_else(|| {
+            MechanismError::Model("the saved mechanism state has no integrator state".into())
+        })?;
+        self.integ.set_state(integ).map_err(MechanismError::Engine)?;
         self.st = s;
         Ok(())
+    }
+
+    /// Remembers the present state for [`Mechanism::rollback`]: everything except the reused Newton
+    /// factorization (a copy of it would cost more than a small step), reusing the buffers.
+    pub fn checkpoint(&mut self) {
+        let b = self.backup.get_or_insert_with(|| Backup {
+            st: self.st.clone(),
+            integ: self.integ.state().clone(),
+        });
+        b.st.clone_from(&self.st);
+        let crate::mbd::State {
+            t,
+            q,
+            v,
+            a,
+            a_aux,
+            lambda,
+            h,
+            h_last,
+            v_prev,
+            a_prev,
+            topology,
+            event_sign,
+            stats,
+            newton,
+        } = self.integ.state();
+        let d = &mut b.integ;
+        d.t = *t;
+        d.q.clone_from(q);
+        d.v.clone_from(v);
+        d.a.clone_from(a);
+        d.a_aux.clone_from(a_aux);
+        d.lambda.clone_from(lambda);
+        d.h = *h;
+        d.h_last = *h_last;
+        d.v_prev.clone_from(v_prev);
+        d.a_prev.clone_from(a_prev);
+        d.topology.clone_from(topology);
+        d.event_sign.clone_from(event_sign);
+        d.stats.clone_from(stats);
+        d.newton.valid = false;
+        d.newton.h = newton.h;
+    }
+
+    /// Back to the last [`Mechanism::checkpoint`] (the Newton matrix is then rebuilt at the next step).
+    pub fn rollback(&mut self) {
+        if let Some(b) = &self.backup {
+            self.st.clone_from(&b.st);
+            // same dimensions by construction: cannot fail
+            let _ = self.integ.set_state(b.integ.clone());
+        }
     }
 
     /// Free length of the bimetal, m (from the model geometry).
@@ -932,7 +994,8 @@ impl Mechanism {
         let mut t = t0;
         if self.st.mode == Mode::Static {
             let mut start = wake_at;
-            if self.bimetal_touches(f0.max(f1)) {
+            let touching = self.bimetal_touches(f0.max(f1));
+            if touching {
                 // quasi-static creep: is there a latched equilibrium at t1?
                 let end = start.unwrap_or(t1);
                 if let Some(tr) = self.creep(t0, end, &drive_at)? {
@@ -942,7 +1005,9 @@ impl Mechanism {
             match start {
                 None => {
                     pieces.push((t1, 0.0));
-                    self.update_kinematics();
+                    if touching {
+                        self.update_kinematics();
+                    }
                     return Ok(());
                 }
                 Some(ts) => {
@@ -960,7 +1025,6 @@ impl Mechanism {
         }
         if self.st.mode == Mode::Rest {
             pieces.push((t1, self.st.kin.gap));
-            self.update_kinematics();
             return Ok(());
         }
         // Dynamic: pieces of at most `max_piece`

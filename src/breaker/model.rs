@@ -498,7 +498,9 @@ impl Breaker {
         let (i0, di) = (self.state.current, self.state.current_derivative);
         let current_at = |t: f64| i0 + di * (t - t0);
         let tb0 = self.state.temperatures[BIMETAL];
-        let snapshot = (self.state.clone(), self.mech.snapshot());
+        let saved = self.state.clone();
+        let gap0 = self.mech.st.kin.gap;
+        self.mech.checkpoint();
         // thermal network: exact exponential sub-steps
         let mut t = t0;
         let mut h = t1 - t0;
@@ -577,8 +579,8 @@ impl Breaker {
         );
         if let Err(e) = r {
             // keep the last consistent state: back to t0
-            self.state = snapshot.0;
-            let _ = self.mech.restore(snapshot.1);
+            self.state = saved;
+            self.mech.rollback();
             self.mech_events = mev;
             self.pieces = pieces;
             return Err(AdvanceError::Mechanism {
@@ -639,7 +641,7 @@ impl Breaker {
         }
         // the arc follows the gap piece by piece
         let mut ta = t0;
-        let mut gap_a = self.arc_gap_start(&snapshot.1);
+        let mut gap_a = gap0;
         let mut aev = ArcEvents::new();
         for &(tb, gap_b) in &pieces {
             if tb <= ta {
@@ -656,8 +658,8 @@ impl Breaker {
             };
             let p = self.pole.params.arc.clone();
             if let Err(e) = self.state.arc.advance(&p, &step, &mut aev) {
-                self.state = snapshot.0;
-                let _ = self.mech.restore(snapshot.1);
+                self.state = saved;
+                self.mech.rollback();
                 self.mech_events = mev;
                 self.pieces = pieces;
                 return Err(AdvanceError::Mechanism {
@@ -694,11 +696,6 @@ impl Breaker {
         self.state.current = current_at(t1);
         self.state.current_derivative = 0.0;
         Ok(())
-    }
-
-    /// The contact gap at the start of an advance, from the mechanism's state then.
-    fn arc_gap_start(&self, s: &MechState) -> f64 {
-        s.kin.gap
     }
 
     /// First time in [`t0`, `t1`] at which the current-driven loads exceed the mechanism's Static
