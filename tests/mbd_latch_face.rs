@@ -28,3 +28,51 @@ fn block_slides_off_the_latch_face_at_the_analytic_time() {
     // the unresolved vertical contact mode (830 rad/s, steps up to 1 ms) perturbs F_n slightly
     assert!((vx - (v0 - mu * g * t_off)).abs() < 1e-5 * v0);
 }
+
+/// Steps, rejected steps and the largest jump of the face force between output samples of the
+/// block sliding off the face of `model` (0.2 s, 1 ms samples), and the block's final height.
+fn slide_off(edge: f64) -> (u64, u64, f64, f64) {
+    let mut model = common::model("latch_edge");
+    model.contacts[0].edge = edge;
+    let mut sys = model.build().unwrap();
+    let mut integ = Integrator::new(&mut sys, model.settings.clone()).unwrap();
+    let mut f_last = sys.contact_force(
+        0,
+        &integ.state().q,
+        &integ.state().v,
+        &integ.state().topology,
+    );
+    let mut jump: f64 = 0.0;
+    for k in 1..=200 {
+        while let Stop::Event { .. } = integ.advance_to(&mut sys, k as f64 * 1e-3).unwrap() {}
+        let st = integ.state();
+        let f = sys.contact_force(0, &st.q, &st.v, &st.topology);
+        jump = jump.max((f - f_last).abs());
+        f_last = f;
+    }
+    let st = integ.state();
+    (st.stats.steps, st.stats.rejected_steps, jump, st.q[1])
+}
+
+#[test]
+fn rounded_face_end_releases_the_block_without_a_step_size_collapse_issue_5() {
+    let m_g = 0.1 * 9.81;
+    let (steps, rejected, jump, y) = slide_off(2e-3);
+    let (steps0, rejected0, jump0, _) = slide_off(0.0);
+    println!(
+        "rounded edge: {steps} steps, {rejected} rejected, largest force change per ms {jump:.4} N; \
+         sharp edge: {steps0} steps, {rejected0} rejected, {jump0:.4} N"
+    );
+    // the block left the face and fell (0.2 s - t_off of free fall below the face)
+    assert!(y < -0.05, "block height {y}");
+    // the face force falls to zero over the 2 mm edge (about 2 ms at 0.9 m/s): never the full m g at once
+    assert!(jump < 0.7 * m_g, "force jump {jump} N");
+    assert!(
+        jump0 > 0.9 * m_g,
+        "the sharp edge drops the full force: {jump0} N"
+    );
+    assert!(
+        rejected <= rejected0 + 2 && rejected < 20,
+        "{rejected} rejected steps"
+    );
+}

@@ -5,11 +5,15 @@
 //! R(q, lambda) = Q(t, q, 0) - Psi_q(q)^T lambda = 0,     Psi(q, t) = 0   (active rows),
 //! ```
 //!
-//! with the tangent [[K + H, Psi_q^T], [Psi_q, 0]] (K = -dQ/dq of [`MbsProblem::force_jacobians`], H =
-//! d(Psi_q^T lambda)/dq the constraint Hessian). Each trial point is projected back onto the
-//! constraints (Gauss-Newton, minimum-norm) and the step halved until the force residual |R|^2
-//! decreases, because compliant contacts are stiff and one-sided (a full Newton step can jump a Hertz
-//! contact from deep penetration to apart, where its stiffness vanishes).
+//! with the tangent [[K + H + mu M, Psi_q^T], [Psi_q, 0]] (K = -dQ/dq of
+//! [`MbsProblem::force_jacobians`], H = d(Psi_q^T lambda)/dq the constraint Hessian). Compliant
+//! contacts are stiff and one-sided (a full Newton step can jump a Hertz contact from deep penetration
+//! to apart, where its stiffness vanishes), so the step is globalized: every trial point is projected
+//! back onto the constraints (Gauss-Newton, minimum norm), the multipliers are the least-squares ones
+//! lambda = (J M^-1 J^T)^-1 J M^-1 Q, and a trial is accepted when the merit R^T M^-1 R (the mass
+//! matrix makes translations, rotations and modal coordinates commensurable) decreases; otherwise the
+//! Levenberg-Marquardt shift mu M (mu in 1/s^2) is raised and the step retried, and lowered again after
+//! a success (mu = 0: plain Newton, quadratic convergence near the solution).
 
 use super::error::MbdError;
 use super::lu::Lu;
@@ -30,34 +34,101 @@ pub struct EquilibriumReport {
 }
 
 struct Eval {
+    /// R = Q - J^T lambda with the least-squares multipliers, N, N m.
     r: Vec<f64>,
+    /// Applied forces Q.
+    f: Vec<f64>,
+    /// Multipliers (zero on inactive rows).
+    lambda: Vec<f64>,
     ce: ConstraintEval,
+    /// Mass matrix (row-major) and its factorization, the metric of the merit.
+    m: Vec<f64>,
+    mlu: Lu,
+    /// R^T M^-1 R, N^2/kg.
+    merit: f64,
 }
 
-fn evaluate<P: MbsProblem>(
-    p: &mut P,
-    t: f64,
-    q: &[f64],
-    lambda: &[f64],
-    topo: &Topology,
-    e: &mut Eval,
-) {
-    let n = p.n_q();
-    let v = vec![0.0; n];
-    p.forces(t, q, &v, topo, &mut e.r);
-    p.constraints(t, q, &v, Some(lambda), topo, &mut e.ce);
-    for (row, l) in lambda.iter().enumerate() {
-        if !e.ce.active[row] || *l == 0.0 {
-            continue;
-        }
-        for (ri, j) in e.r.iter_mut().zip(&e.ce.jac[row * n..(row + 1) * n]) {
-            *ri -= j * l;
+impl Eval {
+    fn new(n: usize, nc: usize) -> Self {
+        Eval {
+            r: vec![0.0; n],
+            f: vec![0.0; n],
+            lambda: vec![0.0; nc],
+            ce: ConstraintEval::new(n, nc),
+            m: vec![0.0; n * n],
+            mlu: Lu::new(n),
+            merit: 0.0,
         }
     }
 }
 
-fn merit(e: &Eval) -> f64 {
-    e.r.iter().map(|x| x * x).sum()
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// Forces, constraints and the least-squares multipliers at q, the residual R = Q - J^T lambda, its
+/// merit R^T M^-1 R and the constraint Hessian for that lambda.
+fn evaluate<P: MbsProblem>(
+    p: &mut P,
+    t: f64,
+    q: &[f64],
+    topo: &Topology,
+    rows: &[usize],
+    e: &mut Eval,
+) -> Result<(), MbdError> {
+    let n = q.len();
+    let v = vec![0.0; n];
+    p.forces(t, q, &v, topo, &mut e.f);
+    p.constraints(t, q, &v, None, topo, &mut e.ce);
+    p.mass(q, &mut e.m);
+    e.mlu
+        .factor(&e.m)
+        .map_err(|column| MbdError::Singular { t, column })?;
+    let mut tmp = vec![0.0; n];
+    let nr = rows.len();
+    // Y = M^-1 J^T column by column
+    let mut y = vec![0.0; nr * n];
+    for (k, &row) in rows.iter().enumerate() {
+        let col = &mut y[k * n..(k + 1) * n];
+        col.copy_from_slice(&e.ce.jac[row * n..(row + 1) * n]);
+        e.mlu.solve(col, &mut tmp);
+    }
+    let mut minv_f = e.f.clone();
+    e.mlu.solve(&mut minv_f, &mut tmp);
+    e.lambda.iter_mut().for_each(|x| *x = 0.0);
+    if nr > 0 {
+        let mut a = vec![0.0; nr * nr];
+        let mut b = vec![0.0; nr];
+        for (i, &ri) in rows.iter().enumerate() {
+            let ji = &e.ce.jac[ri * n..(ri + 1) * n];
+            b[i] = dot(ji, &minv_f);
+            for j in 0..nr {
+                a[i * nr + j] = dot(ji, &y[j * n..(j + 1) * n]);
+            }
+        }
+        let mut lu = Lu::new(nr);
+        lu.factor(&a).map_err(|column| MbdError::Singular {
+            t,
+            column: n + column,
+        })?;
+        let mut t2 = vec![0.0; nr];
+        lu.solve(&mut b, &mut t2);
+        for (k, &row) in rows.iter().enumerate() {
+            e.lambda[row] = b[k];
+        }
+    }
+    e.r.copy_from_slice(&e.f);
+    for &row in rows {
+        let l = e.lambda[row];
+        for (ri, j) in e.r.iter_mut().zip(&e.ce.jac[row * n..(row + 1) * n]) {
+            *ri -= j * l;
+        }
+    }
+    let mut minv_r = e.r.clone();
+    e.mlu.solve(&mut minv_r, &mut tmp);
+    e.merit = dot(&e.r, &minv_r);
+    p.constraints(t, q, &v, Some(&e.lambda), topo, &mut e.ce);
+    Ok(())
 }
 
 /// Gauss-Newton projection of q onto the active constraints, dq = -J^T (J J^T)^-1 Psi (a few
@@ -107,19 +178,23 @@ fn project<P: MbsProblem>(
     }
 }
 
+/// Largest |R_i| relative to max(1, max |Q_i|) and the scaled constraint residual.
 fn residuals(e: &Eval) -> (f64, f64) {
+    let scale = e.f.iter().fold(1.0_f64, |m, x| m.max(x.abs()));
     let r = e.r.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-    (r, e.ce.scaled_residual())
+    (r / scale, e.ce.scaled_residual())
 }
 
 /// Solve for the static equilibrium of `p` at time `t` in topology `topo`, starting from and
-/// overwriting `q` (m, rad); velocities are zero. Converged when the force residual is at most
-/// `tol` (N, N m) and the scaled constraint residual at most 1e-12.
+/// overwriting `q` (m, rad, modal coordinates); velocities are zero. Converged when the largest force
+/// residual |Q - Psi_q^T lambda|_inf is at most `tol` times max(1, |Q|_inf) (N, N m; the relative
+/// form because the modal rows of stiff flexible bodies carry large internal forces) and the scaled
+/// constraint residual at most 1e-12.
 ///
 /// # Errors
-/// [`MbdError::Singular`] when the tangent is singular (a coordinate without stiffness: a body held
-/// only by an open contact), [`MbdError::Inconsistent`] when `max_iter` iterations do not converge
-/// (the residual reached is reported).
+/// [`MbdError::Singular`] when the tangent is singular even with the mass shift (redundant
+/// constraints), [`MbdError::Inconsistent`] when `max_iter` iterations do not converge (the residual
+/// reached is reported).
 pub fn static_equilibrium<P: MbsProblem>(
     p: &mut P,
     t: f64,
@@ -129,19 +204,21 @@ pub fn static_equilibrium<P: MbsProblem>(
     max_iter: usize,
 ) -> Result<EquilibriumReport, MbdError> {
     let (n, nc) = (p.n_q(), p.n_c());
-    let mut lambda = vec![0.0; nc];
-    let mut e = Eval {
-        r: vec![0.0; n],
-        ce: ConstraintEval::new(n, nc),
-    };
-    let mut trial = Eval {
-        r: vec![0.0; n],
-        ce: ConstraintEval::new(n, nc),
-    };
-    let (mut km, mut cm) = (vec![0.0; n * n], vec![0.0; n * n]);
+    let mut e = Eval::new(n, nc);
+    let mut trial = Eval::new(n, nc);
     let v0 = vec![0.0; n];
-    let (mut q_try, mut l_try) = (q.to_vec(), lambda.clone());
-    evaluate(p, t, q, &lambda, topo, &mut e);
+    p.constraints(t, q, &v0, None, topo, &mut e.ce);
+    let rows: Vec<usize> = (0..nc).filter(|&r| e.ce.active[r]).collect();
+    project(p, t, q, topo, &rows, &mut e.ce);
+    evaluate(p, t, q, topo, &rows, &mut e)?;
+    let (mut km, mut cm) = (vec![0.0; n * n], vec![0.0; n * n]);
+    let m = n + rows.len();
+    let mut a = vec![0.0; m * m];
+    let mut b = vec![0.0; m];
+    let mut tmp = vec![0.0; m];
+    let mut lu = Lu::new(m);
+    let mut q_try = q.to_vec();
+    let mut mu = 0.0_f64;
     let mut it = 0;
     loop {
         let (res, cres) = residuals(&e);
@@ -150,7 +227,7 @@ pub fn static_equilibrium<P: MbsProblem>(
                 iterations: it,
                 residual: res,
                 constraint_residual: cres,
-                lambda,
+                lambda: e.lambda.clone(),
             });
         }
         if it == max_iter {
@@ -160,58 +237,64 @@ pub fn static_equilibrium<P: MbsProblem>(
                 iterations: it,
             });
         }
-        // tangent with the active rows
+        it += 1;
         p.force_jacobians(t, q, &v0, topo, &mut km, &mut cm);
-        let rows: Vec<usize> = (0..nc).filter(|&r| e.ce.active[r]).collect();
-        let m = n + rows.len();
-        let mut a = vec![0.0; m * m];
-        for r in 0..n {
-            for c in 0..n {
-                a[r * m + c] = km[r * n + c] + e.ce.hess_lambda[r * n + c];
+        // a shift that is small against every diagonal stiffness-to-mass ratio
+        let mu0 = (0..n)
+            .map(|i| {
+                (km[i * n + i] + e.ce.hess_lambda[i * n + i]).abs() / e.m[i * n + i].max(1e-30)
+            })
+            .fold(0.0_f64, f64::max)
+            * 1e-8;
+        let mut accepted = false;
+        for _ in 0..60 {
+            for r in 0..n {
+                for c in 0..n {
+                    a[r * m + c] =
+                        km[r * n + c] + e.ce.hess_lambda[r * n + c] + mu * e.m[r * n + c];
+                }
             }
-        }
-        for (k, &row) in rows.iter().enumerate() {
-            for c in 0..n {
-                let j = e.ce.jac[row * n + c];
-                a[(n + k) * m + c] = j;
-                a[c * m + n + k] = j;
-            }
-        }
-        // unknowns (dq, lambda_new): (K + H) dq + J^T lambda_new = Q,  J dq = -Psi
-        let mut b = vec![0.0; m];
-        b[..n].copy_from_slice(&e.r);
-        for (k, &row) in rows.iter().enumerate() {
-            for (bc, j) in b[..n].iter_mut().zip(&e.ce.jac[row * n..(row + 1) * n]) {
-                *bc += j * lambda[row];
-            }
-            b[n + k] = -e.ce.phi[row];
-        }
-        let mut lu = Lu::new(m);
-        lu.factor(&a)
-            .map_err(|column| MbdError::Singular { t, column })?;
-        let mut tmp = vec![0.0; m];
-        lu.solve(&mut b, &mut tmp);
-        let f0 = merit(&e);
-        let mut alpha = 1.0;
-        loop {
-            for i in 0..n {
-                q_try[i] = q[i] + alpha * b[i];
-            }
-            l_try.copy_from_slice(&lambda);
             for (k, &row) in rows.iter().enumerate() {
-                l_try[row] = lambda[row] + alpha * (b[n + k] - lambda[row]);
+                for c in 0..n {
+                    let j = e.ce.jac[row * n + c];
+                    a[(n + k) * m + c] = j;
+                    a[c * m + n + k] = j;
+                }
             }
-            project(p, t, &mut q_try, topo, &rows, &mut trial.ce);
-            evaluate(p, t, &q_try, &l_try, topo, &mut trial);
-            let f1 = merit(&trial);
-            if f1 < f0 || alpha < 1e-6 || f0 == 0.0 {
-                break;
+            for r in n..m {
+                for c in n..m {
+                    a[r * m + c] = 0.0;
+                }
             }
-            alpha *= 0.5;
+            // unknowns (dq, lambda_new): (K + H + mu M) dq + J^T lambda_new = Q,  J dq = -Psi
+            b[..n].copy_from_slice(&e.f);
+            for (k, &row) in rows.iter().enumerate() {
+                b[n + k] = -e.ce.phi[row];
+            }
+            let ok = lu.factor(&a).is_ok();
+            if ok {
+                lu.solve(&mut b, &mut tmp);
+                for i in 0..n {
+                    q_try[i] = q[i] + b[i];
+                }
+                project(p, t, &mut q_try, topo, &rows, &mut trial.ce);
+                if evaluate(p, t, &q_try, topo, &rows, &mut trial).is_ok() && trial.merit < e.merit
+                {
+                    accepted = true;
+                    break;
+                }
+            }
+            mu = (mu * 4.0).max(mu0.max(1e-300));
+        }
+        if !accepted {
+            return Err(MbdError::Inconsistent {
+                t,
+                residual: res.max(cres),
+                iterations: it,
+            });
         }
         q.copy_from_slice(&q_try);
-        lambda.copy_from_slice(&l_try);
         std::mem::swap(&mut e, &mut trial);
-        it += 1;
+        mu = if mu > mu0 { mu / 16.0 } else { 0.0 };
     }
 }
