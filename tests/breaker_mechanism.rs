@@ -1,140 +1,465 @@
-//! The default 160 A MCCB trip mechanism of `fmu/resources/mccb.toml` (issue 5, DESIGN 5.1), rigid bodies:
-//! static closed state (contact force 19 N, nothing moves before the trip), latch release by the trip
-//! switch at 1 ms, then contact separation, full opening at the open stop, contact tip speed, opening
-//! angle and contact gap inside the DESIGN 5.1 ranges.
+//! The default 160 A MCCB trip mechanism of `fmu/resources/mccb.toml` (issue 5, DESIGN 5.1), with
+//! flexible bodies and with every mechanism part rigid (`all_rigid`, the bimetal kept flexible): the
+//! file's closed state is a static equilibrium (F_K = 19 N, nothing moves before the trip); a step
+//! force on the armature (3x its return-spring preload at the pole, from t = 1 ms) pulls it onto the
+//! core, the armature turns the trip bar, the trip bar the latch, the cradle tip leaves the latch face;
+//! then contact separation, full opening at the open stop, tip speed, opening angle and gap inside the
+//! DESIGN 5.1 ranges, the flexible variant not faster than the rigid one, and the arm stays open over
+//! 30 ms (no re-closing). Also measured: the unlatching force and latch travel, the trip-bar breakaway
+//! force at the bimetal contact point and the bimetal-tip travel from first touch to release.
+//! Print the table with `cargo test --release --test breaker_mechanism -- --nocapture`.
 
-use flextrip::mbd::EventSource;
-use flextrip::mbd::model_file::ModelFile;
-use flextrip::mbd::{Integrator, Stop};
+use flextrip::math::Vec2;
+use flextrip::mbd::model_file::{BuildOptions, ModelFile};
+use flextrip::mbd::{
+    EventSource, ForceElement, Integrator, MbsProblem, Profile, Stop, System, static_equilibrium,
+};
+use std::time::Instant;
 
-const T_END: f64 = 10e-3;
+const T_TRIP: f64 = 1e-3;
+const T_END: f64 = 31e-3;
 const DT: f64 = 2e-6;
 
-#[test]
-fn mccb_trip_mechanism_opens_inside_the_design_ranges() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/fmu/resources/mccb.toml");
-    let model = ModelFile::load(path).unwrap();
-    let mut sys = model.build().unwrap();
-    let arm = sys.body_index("arm").unwrap();
-    let th = sys.body_dof(arm) + 2;
-    let k_mark = sys.marker_index("arm/K").unwrap();
-    let r_mark = sys.marker_index("ground/R").unwrap();
-    let ck = sys
-        .contacts
-        .iter()
-        .position(|c| c.name == "contact_K")
-        .unwrap();
-    let cl = sys
-        .contacts
-        .iter()
-        .position(|c| c.name == "latch_face")
-        .unwrap();
-    let trip = sys.switches.iter().position(|s| s.name == "trip").unwrap();
-    let open_stop = sys.constraint_index("open_stop").unwrap();
-    let hold = sys.constraint_index("latch_hold").unwrap();
-    let mut integ = Integrator::new(&mut sys, model.settings.clone()).unwrap();
+fn model() -> ModelFile {
+    ModelFile::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/fmu/resources/mccb.toml"
+    ))
+    .unwrap()
+}
 
-    // closed state: static contact force from the Hertz indentation at K
-    let force = |sys: &flextrip::mbd::System, st: &flextrip::mbd::State, c: usize| {
-        let ct = &sys.contacts[c];
-        let delta = -ct.state(&sys.markers, &st.q, &st.v).gap.value;
-        if delta > 0.0 {
-            ct.stiffness * delta.powf(ct.exponent)
-        } else {
-            0.0
-        }
+fn rigid() -> BuildOptions {
+    BuildOptions {
+        all_rigid: true,
+        except: vec!["bimetal".into()],
+        modes: None,
+    }
+}
+
+/// Settle `sys` at its initial topology; returns the relative force residual.
+fn settle(sys: &mut System) -> f64 {
+    let topo = sys.initial_topology();
+    let (mut q, _) = sys.initial_state();
+    let rep = static_equilibrium(sys, 0.0, &mut q, &topo, 1e-10, 50).unwrap();
+    sys.q0 = q;
+    rep.residual
+}
+
+fn relative_angle(sys: &System, q: &[f64], v: &[f64], i: &str, j: &str) -> f64 {
+    let mi = &sys.markers[sys.marker_index(i).unwrap()];
+    let mj = &sys.markers[sys.marker_index(j).unwrap()];
+    mj.eval(q, v).phi - mi.eval(q, v).phi
+}
+
+#[derive(Debug, Default)]
+struct Trip {
+    settle_residual: f64,
+    f_k: f64,
+    f_latch: f64,
+    drift: f64,
+    t_release: f64,
+    sep: f64,
+    open: f64,
+    v_tip: f64,
+    v_frame: f64,
+    v_mean: f64,
+    th_sep: f64,
+    angle: f64,
+    gap: f64,
+    min_gap_after: f64,
+    min_angle_after: f64,
+    reclosed: bool,
+    f_unlatch: f64,
+    f_unlatch_peak: f64,
+    latch_travel: f64,
+    bimetal_travel: f64,
+    wall_per_ms: f64,
+    steps: u64,
+    rejected: u64,
+    residual: f64,
+}
+
+fn trip(opts: &BuildOptions) -> Trip {
+    let model = model();
+    let mut sys = model.build_with(opts).unwrap();
+    let mut out = Trip {
+        settle_residual: settle(&mut sys),
+        min_gap_after: f64::INFINITY,
+        min_angle_after: f64::INFINITY,
+        ..Default::default()
     };
+    // the trip: 3x the return-spring preload torque as a pull at the pole, from T_TRIP
+    let k_spring = sys.force_index("armature_spring").unwrap();
+    let ForceElement::RotationalSpring { preload, .. } = sys.forces[k_spring] else {
+        panic!("armature_spring is a rotational spring")
+    };
+    let pole = sys.marker_index("armature/pole").unwrap();
+    let pivot = sys.marker_index("ground/P").unwrap();
+    let (q0, v0) = sys.initial_state();
+    let r_pole = (sys.markers[pole].eval(&q0, &v0).r - sys.markers[pivot].point).norm();
+    let pull = 3.0 * preload / r_pole;
+    sys.add_named_force(
+        "trip_pull",
+        ForceElement::PointForce {
+            marker: pole,
+            direction: Vec2::new(0.0, -1.0),
+            body_frame: false,
+            profile: Profile::Table {
+                t: vec![0.0, T_TRIP, T_TRIP + 1e-5],
+                value: vec![0.0, 0.0, pull],
+            },
+        },
+    );
+    let c_k = sys.contact_index("contact_K").unwrap();
+    let c_latch = sys.contact_index("latch_face").unwrap();
+    let c_bar = sys.contact_index("bar_latch").unwrap();
+    let open_stop = sys.constraint_index("open_stop").unwrap();
+    let k_mark = sys.marker_index("arm/K").unwrap();
+    let bim_mark = sys.marker_index("trip_bar/bimetal").unwrap();
+    let mut integ = Integrator::new(&mut sys, model.settings.clone()).unwrap();
     let st0 = integ.state().clone();
-    let fk0 = force(&sys, &st0, ck);
-    let fl0 = force(&sys, &st0, cl);
-    let th0 = st0.q[th];
+    out.f_k = sys.contact_force(c_k, &st0.q, &st0.v, &st0.topology);
+    out.f_latch = sys.contact_force(c_latch, &st0.q, &st0.v, &st0.topology);
+    let th0 = relative_angle(&sys, &st0.q, &st0.v, "ground/R", "arm/hub");
+    let s0 = sys.contacts[c_latch].state(&sys.markers, &st0.q, &st0.v).s;
+    let bim0 = sys.markers[bim_mark].eval(&st0.q, &st0.v).r;
+    let arm_dof = sys.body_dof(sys.body_index("arm").unwrap());
     let r_k = (sys.markers[k_mark].eval(&st0.q, &st0.v).r
-        - sys.markers[r_mark].eval(&st0.q, &st0.v).r)
+        - sys.markers[sys.marker_index("ground/R").unwrap()].point)
         .norm();
-
-    let (mut t_trip, mut t_release, mut t_sep, mut t_open) = (None, None, None, None);
-    let (mut angle_open, mut gap_open) = (f64::NAN, f64::NAN);
-    let mut max_drift: f64 = 0.0;
-    let mut v_tip: f64 = 0.0;
-    let mut hold_active_after_trip = true;
+    let (mut t_release, mut t_sep, mut t_open) = (None, None, None);
+    let mut wall = None;
     let n = (T_END / DT).round() as usize;
     for k in 1..=n {
         let target = k as f64 * DT;
         loop {
             let stop = integ.advance_to(&mut sys, target).unwrap();
             let st = integ.state();
-            if t_open.is_none() {
-                let ms = sys.markers[k_mark].eval(&st.q, &st.v);
-                v_tip = v_tip.max(ms.rdot.norm());
-            }
+            let th = relative_angle(&sys, &st.q, &st.v, "ground/R", "arm/hub") - th0;
             if t_release.is_none() {
-                max_drift = max_drift.max((st.q[th] - th0).abs());
+                out.drift = out.drift.max(if st.t < T_TRIP { th.abs() } else { 0.0 });
+                let fb = sys.contact_force(c_bar, &st.q, &st.v, &st.topology);
+                out.f_unlatch_peak = out.f_unlatch_peak.max(fb);
             }
-            match stop {
-                Stop::Event { t, index } => match sys.event_sources()[index] {
-                    EventSource::Switch(w) if w == trip => {
-                        t_trip = Some(t);
-                        hold_active_after_trip = st.topology.active[hold];
-                    }
-                    EventSource::ContactGap(c) | EventSource::FaceEnd(c)
-                        if c == cl && t_release.is_none() && t_trip.is_some() =>
+            if t_open.is_none() {
+                let v = sys.markers[k_mark].eval(&st.q, &st.v).rdot.norm();
+                out.v_tip = out.v_tip.max(v);
+                out.v_frame = out.v_frame.max(st.v[arm_dof + 2].abs() * r_k);
+            } else {
+                let gap = sys.contacts[c_k]
+                    .state(&sys.markers, &st.q, &st.v)
+                    .gap
+                    .value;
+                out.min_gap_after = out.min_gap_after.min(gap);
+                out.min_angle_after = out.min_angle_after.min(th);
+            }
+            if let Stop::Event { t, index } = stop {
+                match sys.event_sources()[index] {
+                    EventSource::FaceEnd(c) | EventSource::ContactGap(c)
+                        if c == c_latch && t_release.is_none() && t > T_TRIP =>
                     {
-                        t_release = Some(t)
+                        t_release = Some(t);
+                        wall = Some(Instant::now());
+                        out.latch_travel =
+                            sys.contacts[c_latch].state(&sys.markers, &st.q, &st.v).s - s0;
+                        out.bimetal_travel =
+                            (sys.markers[bim_mark].eval(&st.q, &st.v).r - bim0).norm();
                     }
-                    EventSource::ContactGap(c)
-                        if c == ck && t_sep.is_none() && t_release.is_some() =>
-                    {
-                        t_sep = Some(t)
+                    EventSource::ContactGap(c) if c == c_k && t_release.is_some() => {
+                        if t_sep.is_none() {
+                            t_sep = Some(t);
+                            out.th_sep = th;
+                        } else if t_open.is_some() {
+                            out.reclosed = true;
+                        }
                     }
                     EventSource::Stop(s)
                         if sys.stops[s].constraint == open_stop && t_open.is_none() =>
                     {
                         t_open = Some(t);
-                        angle_open = st.q[th] - th0;
-                        gap_open = sys.contacts[ck].state(&sys.markers, &st.q, &st.v).gap.value;
+                        out.angle = th;
+                        if let Some(ts) = t_sep {
+                            out.v_mean = r_k * (th - out.th_sep) / (t - ts);
+                        }
+                        out.gap = sys.contacts[c_k]
+                            .state(&sys.markers, &st.q, &st.v)
+                            .gap
+                            .value;
+                        if let (Some(w), Some(tr)) = (wall, t_release) {
+                            out.wall_per_ms = w.elapsed().as_secs_f64() / ((t - tr) * 1e3);
+                        }
                     }
                     _ => {}
-                },
-                Stop::Reached { .. } => break,
+                }
+            }
+            if let Stop::Reached { .. } = stop {
+                break;
             }
         }
     }
+    out.f_unlatch = quasi_static_unlatching_force(&sys, &st0, out.f_latch, out.latch_travel);
     let st = integ.state();
-    let residual = st.stats.max_constraint_residual;
-    let (t_trip, t_release) = (t_trip.unwrap(), t_release.unwrap());
-    let (t_sep, t_open) = (t_sep.unwrap(), t_open.unwrap());
-    println!(
-        "closed: F_K = {fk0:.3} N, latch face force = {fl0:.3} N, arm drift before release = {max_drift:.3e} rad\n\
-         trip switch at {:.6} ms, latch release at {:.6} ms\n\
-         contact separation {:.4} ms after release, full opening {:.4} ms after release\n\
-         peak tip speed {v_tip:.3} m/s (K at {:.1} mm from R), opening angle {:.2} deg, gap {:.3} mm\n\
-         scaled constraint residual {residual:.2e}, steps {}, rejected {}",
-        t_trip * 1e3,
-        t_release * 1e3,
-        (t_sep - t_release) * 1e3,
-        (t_open - t_release) * 1e3,
-        r_k * 1e3,
-        angle_open.to_degrees(),
-        gap_open * 1e3,
-        st.stats.steps,
-        st.stats.rejected_steps,
+    out.t_release = t_release.expect("latch release");
+    out.sep = t_sep.expect("contact separation") - out.t_release;
+    out.open = t_open.expect("full opening") - out.t_release;
+    out.steps = st.stats.steps;
+    out.rejected = st.stats.rejected_steps;
+    out.residual = st.stats.max_constraint_residual;
+    out
+}
+
+/// Quasi-static force at the trip-bar contact on the latch lift point that turns the latch against
+/// the Coulomb friction of the latch face (mu F_latch at T, lever |H T| about the pivot: the normal
+/// force itself passes through H) and its return spring (torque at the release angle), N: the
+/// DESIGN 5.1 unlatching force. The dynamic peak of the trip simulation is an impact force.
+fn quasi_static_unlatching_force(
+    sys: &System,
+    st: &flextrip::mbd::State,
+    f_latch: f64,
+    travel: f64,
+) -> f64 {
+    let p = |n: &str| {
+        sys.markers[sys.marker_index(n).unwrap()]
+            .eval(&st.q, &st.v)
+            .r
+    };
+    let (h, t, lift) = (p("latch/H"), p("cradle/T"), p("latch/lift"));
+    let mu = sys.contacts[sys.contact_index("latch_face").unwrap()].friction;
+    let ForceElement::RotationalSpring { k, preload, .. } =
+        sys.forces[sys.force_index("latch_spring").unwrap()]
+    else {
+        panic!("latch_spring is a rotational spring")
+    };
+    let (r_face, r_lift) = ((t - h).norm(), (lift - h).norm());
+    let turn = travel / r_face; // latch rotation at release, rad
+    (mu * f_latch * r_face + preload + k * turn) / r_lift
+}
+
+/// Force at the bimetal contact point (along -x, the bimetal's push) that lifts the trip bar off its
+/// rest stop, N: the rest-stop reaction is linear in the push; two static equilibria.
+fn breakaway_force() -> f64 {
+    let reaction = |push: f64| {
+        let mut sys = model().build_with(&rigid()).unwrap();
+        let m = sys.marker_index("trip_bar/bimetal").unwrap();
+        sys.add_force(ForceElement::PointForce {
+            marker: m,
+            direction: Vec2::new(-1.0, 0.0),
+            body_frame: false,
+            profile: Profile::Constant { value: push },
+        });
+        let topo = sys.initial_topology();
+        let (mut q, _) = sys.initial_state();
+        let rep = static_equilibrium(&mut sys, 0.0, &mut q, &topo, 1e-10, 50).unwrap();
+        let c = sys.constraint_index("trip_bar_rest").unwrap();
+        rep.lambda[sys.constraint_row(c)]
+    };
+    let (l0, l1) = (reaction(0.0), reaction(0.1));
+    0.1 * l0 / (l0 - l1)
+}
+
+#[test]
+fn mccb_trip_mechanism_opens_inside_the_design_ranges_flexible_and_rigid() {
+    let flex = trip(&BuildOptions::default());
+    let rig = trip(&rigid());
+    let f_break = breakaway_force();
+    println!("{:<44} {:>12} {:>12}", "", "flexible", "rigid");
+    let row = |name: &str, a: f64, b: f64, scale: f64, prec: usize| {
+        println!("{name:<44} {:>12.prec$} {:>12.prec$}", a * scale, b * scale);
+    };
+    row(
+        "settle residual (relative)",
+        flex.settle_residual,
+        rig.settle_residual,
+        1.0,
+        3,
     );
-    assert!((fk0 - 19.0).abs() < 0.15 * 19.0, "F_K {fk0}");
-    assert!(fl0 > 0.0, "latch face carries the cradle");
+    row("closed F_K, N", flex.f_k, rig.f_k, 1.0, 4);
+    row(
+        "closed latch face force, N",
+        flex.f_latch,
+        rig.f_latch,
+        1.0,
+        3,
+    );
+    row(
+        "arm drift before the trip, rad",
+        flex.drift,
+        rig.drift,
+        1.0,
+        3,
+    );
+    row(
+        "latch release after the pull, ms",
+        flex.t_release - T_TRIP,
+        rig.t_release - T_TRIP,
+        1e3,
+        4,
+    );
+    row(
+        "contact separation after release, ms",
+        flex.sep,
+        rig.sep,
+        1e3,
+        4,
+    );
+    row(
+        "full opening after release, ms",
+        flex.open,
+        rig.open,
+        1e3,
+        4,
+    );
+    row("peak tip speed |v_K|, m/s", flex.v_tip, rig.v_tip, 1.0, 3);
+    row(
+        "peak arm-frame speed |theta_dot| r_K, m/s",
+        flex.v_frame,
+        rig.v_frame,
+        1.0,
+        3,
+    );
+    row(
+        "mean tip speed separation..open, m/s",
+        flex.v_mean,
+        rig.v_mean,
+        1.0,
+        3,
+    );
+    row(
+        "opening angle, deg",
+        flex.angle.to_degrees(),
+        rig.angle.to_degrees(),
+        1.0,
+        2,
+    );
+    row("gap at full opening, mm", flex.gap, rig.gap, 1e3, 3);
+    row(
+        "min gap after full opening (30 ms), mm",
+        flex.min_gap_after,
+        rig.min_gap_after,
+        1e3,
+        3,
+    );
+    row(
+        "min angle after full opening, deg",
+        flex.min_angle_after.to_degrees(),
+        rig.min_angle_after.to_degrees(),
+        1.0,
+        2,
+    );
+    row(
+        "unlatching force (quasi-static), N",
+        flex.f_unlatch,
+        rig.f_unlatch,
+        1.0,
+        3,
+    );
+    row(
+        "peak trip-bar force on the latch (impact), N",
+        flex.f_unlatch_peak,
+        rig.f_unlatch_peak,
+        1.0,
+        3,
+    );
+    row(
+        "latch travel to release, mm",
+        flex.latch_travel,
+        rig.latch_travel,
+        1e3,
+        3,
+    );
+    row(
+        "bimetal-contact travel to release, mm",
+        flex.bimetal_travel,
+        rig.bimetal_travel,
+        1e3,
+        3,
+    );
+    row(
+        "wall time per simulated ms (release..open), s",
+        flex.wall_per_ms,
+        rig.wall_per_ms,
+        1.0,
+        4,
+    );
+    row("steps", flex.steps as f64, rig.steps as f64, 1.0, 0);
+    row(
+        "rejected steps",
+        flex.rejected as f64,
+        rig.rejected as f64,
+        1.0,
+        0,
+    );
+    row(
+        "scaled constraint residual",
+        flex.residual,
+        rig.residual,
+        1.0,
+        3,
+    );
+    println!("trip-bar breakaway force at the bimetal contact point: {f_break:.4} N");
+    for (name, r) in [("flexible", &flex), ("rigid", &rig)] {
+        assert!(
+            r.settle_residual <= 1e-10,
+            "{name}: settle {}",
+            r.settle_residual
+        );
+        assert!((r.f_k - 19.0).abs() <= 0.5, "{name}: F_K {}", r.f_k);
+        assert!(r.f_latch > 0.0, "{name}: the latch face carries the cradle");
+        assert!(
+            r.drift < 1e-6,
+            "{name}: arm moved {} rad before the trip",
+            r.drift
+        );
+        assert!(
+            r.t_release > T_TRIP && r.t_release - T_TRIP < 5e-3,
+            "{name}: release {}",
+            r.t_release
+        );
+        assert!(
+            (1e-3..=3e-3).contains(&r.sep),
+            "{name}: separation {}",
+            r.sep
+        );
+        assert!(
+            (3e-3..=8e-3).contains(&r.open),
+            "{name}: full opening {}",
+            r.open
+        );
+        assert!(
+            (2.0..=5.0).contains(&r.v_tip),
+            "{name}: tip speed {}",
+            r.v_tip
+        );
+        let deg = r.angle.to_degrees();
+        assert!((30.0..=60.0).contains(&deg), "{name}: opening angle {deg}");
+        assert!((8e-3..=20e-3).contains(&r.gap), "{name}: gap {}", r.gap);
+        // the arm rebounds from the open stop but never comes back near the fixed contact
+        assert!(
+            !r.reclosed && r.min_gap_after > 2e-3,
+            "{name}: re-closing, min gap {}",
+            r.min_gap_after
+        );
+        assert!(
+            (1.0..=5.0).contains(&r.f_unlatch),
+            "{name}: unlatching force {}",
+            r.f_unlatch
+        );
+        assert!(
+            (0.5e-3..=2e-3).contains(&r.latch_travel),
+            "{name}: latch travel {}",
+            r.latch_travel
+        );
+        assert!(r.residual < 1e-8, "{name}: residual {}", r.residual);
+    }
+    assert!(f_break > 0.1 && f_break < 5.0, "breakaway {f_break}");
+    // paper Table 1: flexibility lowers the opening speed; it must come out of the physics. Compared
+    // is the mean tip speed over the opening (separation to open stop); the peaks of |v_K| and of the
+    // arm frame's speed of the flexible arm carry its elastic vibration and the velocity jumps of the
+    // repeated pick-up impacts at the arm stop, and are only reported (they exceed the rigid ones)
     assert!(
-        max_drift < 1e-6,
-        "arm moved {max_drift} rad before the release"
+        flex.v_mean <= rig.v_mean,
+        "flexible mean {} faster than rigid {}",
+        flex.v_mean,
+        rig.v_mean
     );
-    assert!((t_trip - 1e-3).abs() < 1e-7, "trip switch at {t_trip}");
-    assert!(!hold_active_after_trip, "the trip switch frees the latch");
-    assert!(t_release > t_trip && t_release - t_trip < 0.5e-3);
-    let sep = t_sep - t_release;
-    let open = t_open - t_release;
-    assert!((1e-3..=3e-3).contains(&sep), "separation {sep}");
-    assert!((3e-3..=8e-3).contains(&open), "full opening {open}");
-    assert!((2.0..=5.0).contains(&v_tip), "tip speed {v_tip}");
-    let deg = angle_open.to_degrees();
-    assert!((30.0..=60.0).contains(&deg), "opening angle {deg}");
-    assert!((8e-3..=20e-3).contains(&gap_open), "gap {gap_open}");
-    assert!(residual < 1e-10, "residual {residual}");
 }

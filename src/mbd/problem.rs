@@ -99,6 +99,11 @@ pub struct EventResponse {
     pub topology_changed: bool,
     /// An impact: constraint row `.0` must get velocity `Psi_q v = .1` (m/s) in a momentum-consistent jump.
     pub impact: Option<(usize, f64)>,
+    /// The handled event function is back on the side it came from: a stop after an impact, whose gap
+    /// is zero up to round-off at the located point (on the crossed side) but opens at the rebound
+    /// speed; read from its sign, a micro-bounce that ends within the next step would hide the next
+    /// approach. `false` for a genuine crossing (contact gaps, switches, stop activation and release).
+    pub rearm: bool,
 }
 
 /// A planar multibody problem in the form of Eq. (6)-(8).

@@ -828,6 +828,7 @@ impl MbsProblem for System {
                     return EventResponse {
                         topology_changed: true,
                         impact: None,
+                        rearm: false,
                     };
                 }
                 let mut rows = [Row::default(); 1];
@@ -845,11 +846,15 @@ impl MbsProblem for System {
                     EventResponse {
                         topology_changed: true,
                         impact: None,
+                        rearm: false,
                     }
                 } else {
+                    // after the jump the gap opens at `rebound` >= rest_speed > 0: its function is
+                    // on the free side although the located point is a round-off below zero
                     EventResponse {
                         topology_changed: false,
                         impact: Some((self.row_start[k], rebound)),
+                        rearm: true,
                     }
                 }
             }
@@ -864,6 +869,7 @@ impl MbsProblem for System {
                 EventResponse {
                     topology_changed: !(sw.activate.is_empty() && sw.deactivate.is_empty()),
                     impact: None,
+                    rearm: false,
                 }
             }
         }

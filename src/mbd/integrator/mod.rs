@@ -382,13 +382,20 @@ impl Integrator {
             }
         }
         let (tau, i) = best;
-        self.attempt(p, tau)
-            .map_err(|_| MbdError::StepSizeTooSmall {
-                t: self.ws.base.t,
-                h: tau,
-                rejected: self.state.stats.rejected_steps,
-            })?;
-        self.accept(tau);
+        let at_base = tau <= self.settings.event_tol;
+        if at_base {
+            // located at the start of the step (within the event tolerance): handle it there; a
+            // step of a few ulps would only fail to converge
+            self.restore_base();
+        } else {
+            self.attempt(p, tau)
+                .map_err(|_| MbdError::StepSizeTooSmall {
+                    t: self.ws.base.t,
+                    h: tau,
+                    rejected: self.state.stats.rejected_steps,
+                })?;
+            self.accept(tau);
+        }
         self.state.stats.events += 1;
         let st = &mut self.state;
         let resp = p.handle_event(i, st.t, &st.q, &st.v, &st.lambda, &mut st.topology);
@@ -399,7 +406,12 @@ impl Integrator {
         for k in 0..ne {
             let old = self.state.event_sign[k];
             let fallback = if k == i { -old } else { old };
-            self.state.event_sign[k] = sgn(self.ws.g_new[k], fallback);
+            self.state.event_sign[k] = match (k == i, resp.rearm, at_base) {
+                (true, true, _) => old,
+                // handled at the start of the step, where its value is not yet across
+                (true, false, true) => -old,
+                _ => sgn(self.ws.g_new[k], fallback),
+            };
         }
         Ok(Stop::Event {
             t: self.state.t,

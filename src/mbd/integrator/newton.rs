@@ -153,7 +153,9 @@ pub(crate) fn try_step<P: MbsProblem>(
             // the correction is measured on positions and on the velocities it implies (gamma' dq):
             // the latter is amplified by 1/h and decides convergence at small steps
             // floors: corrections at the round-off level of q count as converged
-            let floor = 8.0 * f64::EPSILON * st.q[i].abs() / set.newton_tol;
+            // (of |q| but at least of a unit coordinate: a small angle or modal coordinate still
+            // carries the round-off of the forces that move it)
+            let floor = 8.0 * f64::EPSILON * st.q[i].abs().max(1.0) / set.newton_tol;
             let wq = (set.atol_q + set.rtol * st.q[i].abs()).max(floor);
             let wv = ((set.atol_v + set.rtol * st.v[i].abs()) / gp).max(floor);
             s += (dq / wq).powi(2) + (dq / wv).powi(2);
