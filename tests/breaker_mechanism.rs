@@ -266,12 +266,9 @@ fn mccb_trip_mechanism_opens_inside_the_design_ranges_flexible_and_rigid() {
     let row = |name: &str, a: f64, b: f64, scale: f64, prec: usize| {
         println!("{name:<44} {:>12.prec$} {:>12.prec$}", a * scale, b * scale);
     };
-    row(
-        "settle residual (relative)",
-        flex.settle_residual,
-        rig.settle_residual,
-        1.0,
-        3,
+    println!(
+        "{:<44} {:>12.2e} {:>12.2e}",
+        "settle residual (relative)", flex.settle_residual, rig.settle_residual
     );
     row("closed F_K, N", flex.f_k, rig.f_k, 1.0, 4);
     row(
@@ -389,12 +386,9 @@ fn mccb_trip_mechanism_opens_inside_the_design_ranges_flexible_and_rigid() {
         1.0,
         0,
     );
-    row(
-        "scaled constraint residual",
-        flex.residual,
-        rig.residual,
-        1.0,
-        3,
+    println!(
+        "{:<44} {:>12.2e} {:>12.2e}",
+        "scaled constraint residual", flex.residual, rig.residual
     );
     println!("trip-bar breakaway force at the bimetal contact point: {f_break:.4} N");
     for (name, r) in [("flexible", &flex), ("rigid", &rig)] {

@@ -196,3 +196,26 @@ fn named_spring_takes_a_new_preload_and_events_have_names() {
         .unwrap();
     assert!(e.to_string().contains("forces[1].name"), "{e}");
 }
+
+#[test]
+fn event_sources_have_readable_names_issue_5() {
+    let sys = common::model("latch_edge").build().unwrap();
+    let names: Vec<String> = (0..sys.event_sources().len())
+        .map(|i| sys.event_name(i))
+        .collect();
+    assert_eq!(names, ["latch.gap", "latch.face_start", "latch.face_end"]);
+    let stops = common::model("falling_stop").build().unwrap();
+    let k = stops
+        .event_sources()
+        .iter()
+        .position(|e| matches!(e, flextrip::mbd::EventSource::Stop(_)))
+        .unwrap();
+    let s = match stops.event_sources()[k] {
+        flextrip::mbd::EventSource::Stop(s) => s,
+        _ => unreachable!(),
+    };
+    assert_eq!(
+        stops.event_name(k),
+        stops.constraints[stops.stops[s].constraint].name
+    );
+}
