@@ -135,7 +135,7 @@ fn settle(args: &[String]) -> Result<(), String> {
     let (new, report) = flextrip::mbd::settle_text(&text, base).map_err(|e| e.to_string())?;
     std::fs::write(&out, new).map_err(|e| format!("{out}: {e}"))?;
     println!(
-        "settled in {} Newton iterations: force residual {:.3e} N (N m), constraint residual {:.3e}; wrote {out}",
+        "settled in {} Newton iterations: force residual {:.3e} (relative to the largest applied force), constraint residual {:.3e}; wrote {out}",
         report.iterations, report.residual, report.constraint_residual
     );
     Ok(())
