@@ -24,7 +24,8 @@ use super::problem::{ConstraintEval, MbsProblem, Topology};
 pub struct EquilibriumReport {
     /// Newton iterations used.
     pub iterations: usize,
-    /// Largest generalized-force residual max |Q - Psi_q^T lambda|, N or N m.
+    /// Largest generalized-force residual max |Q - Psi_q^T lambda| relative to max(1, max |Q|)
+    /// (dimensionless; the force units are N or N m).
     pub residual: f64,
     /// Largest scaled constraint residual max |Psi_i| / scale_i (dimensionless).
     pub constraint_residual: f64,
