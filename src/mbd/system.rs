@@ -829,6 +829,7 @@ impl MbsProblem for System {
                     return EventResponse {
                         topology_changed: true,
                         impact: None,
+                        rearm: false,
                     };
                 }
                 let mut rows = [Row::default(); 1];
@@ -846,11 +847,15 @@ impl MbsProblem for System {
                     EventResponse {
                         topology_changed: true,
                         impact: None,
+                        rearm: false,
                     }
                 } else {
+                    // after the jump the gap opens at `rebound` >= rest_speed > 0: its function is
+                    // on the free side although the located point is a round-off below zero
                     EventResponse {
                         topology_changed: false,
                         impact: Some((self.row_start[k], rebound)),
+                        rearm: true,
                     }
                 }
             }
@@ -865,6 +870,7 @@ impl MbsProblem for System {
                 EventResponse {
                     topology_changed: !(sw.activate.is_empty() && sw.deactivate.is_empty()),
                     impact: None,
+                    rearm: false,
                 }
             }
         }
