@@ -328,9 +328,10 @@ impl Integrator {
                 let mut any = false;
                 for i in 0..ne {
                     let old = self.state.event_sign[i];
-                    let trig = p
-                        .event_direction(i)
-                        .triggers(old, sgn(self.ws.g_new[i], old));
+                    // old == 0: sign not yet known after an impact, nothing to trigger
+                    let trig = old != 0
+                        && p.event_direction(i)
+                            .triggers(old, sgn(self.ws.g_new[i], old));
                     self.ws.triggered[i] = trig;
                     any |= trig;
                 }
@@ -394,6 +395,9 @@ impl Integrator {
         let resp = p.handle_event(i, st.t, &st.q, &st.v, &st.lambda, &mut st.topology);
         if resp.topology_changed || resp.impact.is_some() {
             self.make_consistent(p, resp.impact, resp.topology_changed)?;
+        } else {
+            // forces may jump (a latch face ends): consistent accelerations and a~ = a
+            consistent::solve_accelerations(p, &mut self.state, &mut self.ws)?;
         }
         self.eval_events(p);
         for k in 0..ne {
@@ -401,6 +405,16 @@ impl Integrator {
             let fallback = if k == i { -old } else { old };
             self.state.event_sign[k] = sgn(self.ws.g_new[k], fallback);
         }
+        if resp.impact.is_some() {
+            // the impact reversed the approach: g_i sits at the round-off level on the crossed side and
+            // moves back; its sign is taken from the next accepted step (a rebound and a new approach
+            // within one step would otherwise be missed)
+            self.state.event_sign[i] = 0;
+        }
+        // restart: forces, accelerations or the topology may jump at an event, so the step history
+        // is void and the step starts small again (at most h_init); it grows back from there
+        self.state.h_last = 0.0;
+        self.state.h = self.state.h.min(self.settings.h_init);
         Ok(Stop::Event {
             t: self.state.t,
             index: i,

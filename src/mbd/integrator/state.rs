@@ -59,7 +59,7 @@ pub struct State {
     pub a_prev: Vec<f64>,
     /// Active topology.
     pub topology: Topology,
-    /// Sign (+1 / -1) of each event function at t.
+    /// Sign (+1 / -1) of each event function at t (0: not known yet, just after an impact on it).
     pub event_sign: Vec<i8>,
     /// Statistics.
     pub stats: Stats,

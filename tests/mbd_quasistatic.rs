@@ -1,0 +1,163 @@
+//! Quasi-static step growth (issue 5, DESIGN 6): the latch of tests/models/quasistatic_latch.toml
+//! creeps for 100 s under a slowly ramped push, then releases the cradle, which swings in about 4 ms
+//! to a rigid stop. The integrator must take large steps during the creep (the 4.4 kHz contact mode
+//! and the stiff sticking friction are unresolved and numerically damped, not error), locate the
+//! release at the quasi-static analytic time, restart with a small step, resolve the swing (impact
+//! time as in a fine-step reference run and as the closed form of the free swing) and grow the step
+//! again once the cradle rests on the stop.
+
+mod common;
+
+use flextrip::mbd::{EventSource, Integrator, Settings, State, Stop, System};
+
+/// Model constants (see the model file): push ramp c_F (N/s), return spring k_r (N/m) and damping c
+/// (N s/m), friction coefficient, latch travel to release d (m), cradle spring k_s (N m/rad) and
+/// preload P (N m), cradle inertia J (kg m^2), tip radius L (m), stop depth (m).
+const C_F: f64 = 0.013;
+const K_R: f64 = 1000.0;
+const C_R: f64 = 1.0;
+const MU: f64 = 0.15;
+const D: f64 = 1e-3;
+const K_S: f64 = 0.01;
+const P: f64 = 0.04;
+const J: f64 = 1e-6;
+const L: f64 = 0.02;
+const Y_STOP: f64 = 0.006;
+
+/// Coordinates: cradle (x, y, theta) = q[0..3], latch (x, y, theta) = q[3..6].
+const THETA: usize = 2;
+
+fn setup(settings: Option<Settings>) -> (System, Integrator) {
+    let model = common::model("quasistatic_latch");
+    let mut sys = model.build().unwrap();
+    let integ = Integrator::new(&mut sys, settings.unwrap_or(model.settings)).unwrap();
+    (sys, integ)
+}
+
+/// Advance to the next event before `t_end`; returns its time and source.
+fn next_event(sys: &mut System, integ: &mut Integrator, t_end: f64) -> Option<(f64, EventSource)> {
+    match integ.advance_to(sys, t_end).unwrap() {
+        Stop::Event { t, index } => Some((t, sys.event_sources()[index])),
+        Stop::Reached { .. } => None,
+    }
+}
+
+/// Runs from a state at the release to the first stop impact; returns its time (s).
+fn impact_time(sys: &mut System, integ: &mut Integrator) -> f64 {
+    loop {
+        match next_event(sys, integ, 200.0) {
+            Some((t, EventSource::Stop(0))) => return t,
+            Some(_) => {}
+            None => panic!("no impact"),
+        }
+    }
+}
+
+#[test]
+fn creep_takes_large_steps_release_is_quasi_static_and_the_swing_is_resolved() {
+    let (mut sys, mut integ) = setup(None);
+    let theta0 = integ.state().q[THETA];
+    // normal force of the cradle tip on the face while the latch slides, N: the moment balance about
+    // the pivot includes the friction force mu F_n at the tip, 1.6 um below the pivot height
+    let f_n = (P + K_S * theta0) / (L * (theta0.cos() - MU * theta0.sin()));
+    let t_rel_analytic = (K_R * D + MU * f_n) / C_F + C_R / K_R;
+
+    // creep: the only event before the release is the face start (s reaches s_min)
+    let (t_rel, src) = next_event(&mut sys, &mut integ, 200.0).expect("release");
+    let creep = integ.state().stats.clone();
+    let mean_step = t_rel / creep.steps as f64;
+    println!(
+        "release at {t_rel:.9} s (analytic {t_rel_analytic:.9} s), creep: {} steps, mean {:.3e} s, \
+         {} rejected, {} Newton iterations, {} matrix builds",
+        creep.steps,
+        mean_step,
+        creep.rejected_steps,
+        creep.newton_iterations,
+        creep.jacobian_evaluations
+    );
+    assert_eq!(src, EventSource::FaceStart(0));
+    // tolerance: the position tolerance atol_q over the creep speed c_F / k_r (7.7e-5 s)
+    let model = common::model("quasistatic_latch");
+    let dt_tol = model.settings.atol_q / (C_F / K_R);
+    assert!(
+        (t_rel - t_rel_analytic).abs() < dt_tol,
+        "release {t_rel} s vs {t_rel_analytic} s"
+    );
+    assert!(mean_step >= 1e-3, "mean creep step {mean_step:e} s");
+    // the event restarts the step small
+    let h_restart = integ.state().h;
+    println!("proposed step after the release: {h_restart:e} s");
+    assert!(h_restart <= 1e-5, "restart step {h_restart:e} s");
+
+    // fast phase: the free swing theta(t) = theta_eq + A cos(w t) + B sin(w t) from the released state
+    let at_release: State = integ.state().clone();
+    let (theta_r, omega_r) = (at_release.q[THETA], at_release.v[THETA]);
+    // The located step ends just past the face end, and the implicit step already applies the free
+    // end-of-step forces over its length: the cradle leaves with the angular speed a_free * O(h) of
+    // a ~1 us step instead of at rest (the face extent is evaluated from the state, not switched as
+    // part of the topology). Bound it: less than the free acceleration P/J over 2 us.
+    println!("angular speed at the release {omega_r:e} rad/s");
+    assert!(
+        omega_r.abs() < P / J * 2e-6,
+        "release speed {omega_r} rad/s"
+    );
+    let (w, theta_eq) = ((K_S / J).sqrt(), -P / K_S);
+    let (a, b) = (theta_r - theta_eq, omega_r / w);
+    let theta_s = (-Y_STOP / L).asin();
+    let swing = (b.atan2(a) + ((theta_s - theta_eq) / a.hypot(b)).acos()) / w;
+    let before = integ.state().stats.clone();
+    let t_imp = impact_time(&mut sys, &mut integ);
+    let fast = integ.state().stats.clone();
+    // fine-step reference from the same state: tight tolerances and steps of at most 1 us
+    let fine = Settings {
+        rtol: 1e-10,
+        atol_q: 1e-13,
+        atol_v: 1e-9,
+        h_max: 1e-6,
+        ..model.settings.clone()
+    };
+    let (mut sys_ref, mut integ_ref) = setup(Some(fine));
+    integ_ref.set_state(at_release).unwrap();
+    let t_imp_ref = impact_time(&mut sys_ref, &mut integ_ref);
+    println!(
+        "impact at {t_imp:.12} s, fine reference {t_imp_ref:.12} s, closed form {:.12} s; \
+         swing: {} steps, {} rejected; tip speed {:.3} m/s",
+        t_rel + swing,
+        fast.steps - before.steps,
+        fast.rejected_steps - before.rejected_steps,
+        integ.state().v[THETA].abs() * L
+    );
+    // resolved: within the global error of the ~50 swing steps at rtol, 50 rtol |theta_s| / theta_dot
+    let steps = (fast.steps - before.steps) as f64;
+    let dt_swing =
+        steps * model.settings.rtol * theta_s.abs() / (w * a.hypot(b) * (w * swing).sin());
+    println!("impact tolerance {dt_swing:e} s");
+    assert!(
+        (t_imp - t_imp_ref).abs() < dt_swing,
+        "impact {t_imp} vs {t_imp_ref}"
+    );
+    assert!((t_imp_ref - (t_rel + swing)).abs() < 1e-9);
+
+    // bounces, then rest on the stop: the step grows back to large values
+    let t_rest = t_imp + 0.05;
+    let mut bounces = 0;
+    while let Some((_, src)) = next_event(&mut sys, &mut integ, t_rest) {
+        assert_eq!(src, EventSource::Stop(0));
+        bounces += 1;
+    }
+    let stop = sys.constraint_index("stop").unwrap();
+    assert!(integ.state().topology.active[stop], "resting on the stop");
+    // rebound speeds 0.3^k of the 3.06 m/s impact: below rest_speed = 1e-3 m/s after 7 bounces
+    assert_eq!(bounces, 6, "bounces after the first impact");
+    let s0 = integ.state().stats.clone();
+    while next_event(&mut sys, &mut integ, t_rest + 1.0).is_some() {}
+    let s1 = integ.state().stats.clone();
+    let mean_rest = 1.0 / (s1.steps - s0.steps) as f64;
+    println!(
+        "resting: {} steps in 1 s (mean {mean_rest:.3e} s), last proposed step {:e} s; {:?}",
+        s1.steps - s0.steps,
+        integ.state().h,
+        s1
+    );
+    assert!(mean_rest >= 1e-3, "mean step at rest {mean_rest:e} s");
+}
