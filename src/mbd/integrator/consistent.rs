@@ -37,7 +37,7 @@ fn factor_saddle<P: MbsProblem>(
         }
     }
     ws.lu
-        .factor(&ws.mat)
+        .factor(&mut ws.mat)
         .map_err(|column| MbdError::Singular { t: st.t, column })
 }
 

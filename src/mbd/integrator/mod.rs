@@ -84,6 +84,8 @@ impl Integrator {
                 lu: Lu::new(n + nc),
                 valid: false,
                 h: settings.h_init,
+                eta: 1.0,
+                eta_h: 0.0,
             },
         };
         let mut me = Self {

@@ -16,12 +16,30 @@
 //! ```
 //!
 //! with beta' = (1 - alpha_m)/(beta h^2 (1 - alpha_f)), gamma' = gamma/(beta h), dv = gamma' dq,
-//! da = beta' dq. The factorized matrix is reused across iterations and steps (modified Newton).
+//! da = beta' dq. The factorized matrix is reused across iterations and steps (modified Newton),
+//! with a convergence-rate monitor: the contraction theta of successive corrections gives the
+//! remaining Newton error eta |dq|, eta = theta / (1 - theta), so that a step converges after one or
+//! two corrections when the matrix is good, and the matrix is rebuilt for the next step when theta
+//! exceeds `THETA_REFRESH`. Each iteration evaluates the constraints first and the forces only
+//! when it goes on (the last evaluation of a step only tests convergence).
 
 use super::settings::{Coefficients, JacobianStrategy, Settings};
 use super::state::State;
 use super::work::Work;
 use crate::mbd::problem::MbsProblem;
+
+/// Contraction factor of the reused matrix above which it is rebuilt for the next step: with the
+/// sparse factorization a rebuild costs about as much as one or two iterations, and each iteration
+/// evaluates the forces and constraints again (measured on benches/mbd.rs: 0.05 is the best of
+/// 0.01 .. 0.5 on Andrews and indifferent on the flexible models).
+const THETA_REFRESH: f64 = 0.05;
+
+/// The rate-based test accepts when the estimated remaining error eta |dq| is below this fraction of
+/// `newton_tol`. The accelerations move by beta' dq (beta' ~ 1/h^2), so a Newton error that is small
+/// in positions still perturbs them; 1 loses accuracy on Andrews at rtol 1e-9 (1.2e-5 instead of
+/// 2.8e-7 relative at 30 ms, tests/mbd_andrews.rs), 0.1 keeps it (4.1e-7) and saves 15-20 % of the
+/// iterations.
+const RATE_TOL_FACTOR: f64 = 0.1;
 
 /// Why a step attempt failed.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -79,19 +97,41 @@ pub(crate) fn try_step<P: MbsProblem>(
     let mut fresh = false;
     let mut prev = f64::INFINITY;
     let mut dq_norm = f64::INFINITY;
+    // convergence-rate monitor (Hairer & Wanner, Solving ODEs II, IV.8): eta = theta / (1 - theta)
+    // with theta the contraction of successive corrections estimates the remaining Newton error as
+    // eta |dq|; for the first correction the previous step's eta serves, relaxed towards 1
+    // (only near the step size it was measured at: the contraction of the modified Newton iteration
+    // depends on the mismatch between the step and the one the matrix was built for)
+    let mut eta = if (h / st.newton.eta_h - 1.0).abs() < 0.2 {
+        st.newton.eta.max(f64::EPSILON).powf(0.8)
+    } else {
+        1.0
+    };
+    // corrections that stop decreasing at a few newton_tol are round-off (at tiny steps the velocity
+    // weights (atol_v + rtol |v|) / gamma' fall below the round-off of the positions)
+    let mut stalled = false;
     for it in 0..=set.max_newton {
         let need = !st.newton.valid || set.jacobian == JacobianStrategy::RefreshEveryIteration;
-        p.forces(t1, &st.q, &st.v, &st.topology, &mut ws.f);
         let lam = if need { Some(&st.lambda[..]) } else { None };
+        // constraints first: the convergence test needs only them, the forces only when iterating on
         p.constraints(t1, &st.q, &st.v, lam, &st.topology, &mut ws.ce);
         let res = ws.ce.scaled_residual();
-        if it > 0 && dq_norm <= set.newton_tol && res <= set.phi_tol {
+        let converged = dq_norm <= set.newton_tol
+            || dq_norm * eta <= RATE_TOL_FACTOR * set.newton_tol
+            || stalled;
+        if it > 0 && converged && res <= set.phi_tol {
             ws.residual = res;
+            st.newton.eta = eta;
+            st.newton.eta_h = h;
+            if it > 1 && eta / (1.0 + eta) > THETA_REFRESH {
+                st.newton.valid = false;
+            }
             return Ok(());
         }
         if it == set.max_newton || !res.is_finite() {
             break;
         }
+        p.forces(t1, &st.q, &st.v, &st.topology, &mut ws.f);
         p.mass(&st.q, &mut ws.mass);
         for i in 0..n {
             let row = &ws.mass[i * n..(i + 1) * n];
@@ -134,7 +174,10 @@ pub(crate) fn try_step<P: MbsProblem>(
                     ws.mat[(n + r) * nt + n + c] = if !on && c == r { 1.0 } else { 0.0 };
                 }
             }
-            st.newton.lu.factor(&ws.mat).map_err(StepFail::Singular)?;
+            st.newton
+                .lu
+                .factor(&mut ws.mat)
+                .map_err(StepFail::Singular)?;
             st.newton.valid = true;
             st.newton.h = h;
             st.stats.jacobian_evaluations += 1;
@@ -164,6 +207,15 @@ pub(crate) fn try_step<P: MbsProblem>(
         dq_norm = (s / (2 * n.max(1)) as f64).sqrt();
         if !dq_norm.is_finite() {
             break;
+        }
+        if it > 0 {
+            let theta = dq_norm / prev;
+            eta = if theta < 1.0 {
+                theta / (1.0 - theta)
+            } else {
+                f64::INFINITY
+            };
+            stalled = theta > 0.9 && dq_norm <= 10.0 * set.newton_tol;
         }
         if it > 0 && dq_norm > 10.0 * set.newton_tol && dq_norm > 0.9 * prev {
             if fresh {

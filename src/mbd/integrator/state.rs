@@ -32,6 +32,17 @@ pub struct NewtonMatrix {
     pub valid: bool,
     /// Step size they were built with, s.
     pub h: f64,
+    /// Convergence-rate estimate eta = theta / (1 - theta) of the last converged Newton iteration
+    /// (theta: contraction of successive corrections), dimensionless; 1 when unknown.
+    #[serde(default = "one")]
+    pub eta: f64,
+    /// Step size at which `eta` was measured, s (0: none).
+    #[serde(default)]
+    pub eta_h: f64,
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 /// Everything the integrator carries from one step to the next.
