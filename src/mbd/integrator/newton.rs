@@ -30,9 +30,10 @@ use crate::mbd::problem::MbsProblem;
 
 /// Contraction factor of the reused matrix above which it is rebuilt for the next step: with the
 /// sparse factorization a rebuild costs about as much as one or two iterations, and each iteration
-/// evaluates the forces and constraints again (measured on benches/mbd.rs: 0.05 is the best of
-/// 0.01 .. 0.5 on Andrews and indifferent on the flexible models).
-const THETA_REFRESH: f64 = 0.05;
+/// evaluates the forces and constraints again. Measured (instructions per 10 us communication step,
+/// benches/mbd.rs cases, 0.001 .. 0.2): 0.01 is the best on Andrews, the flexible slider-crank and
+/// the 47-coordinate mechanism (0.2: +26 %, +13 %, +8 %).
+const THETA_REFRESH: f64 = 0.01;
 
 /// The rate-based test accepts when the estimated remaining error eta |dq| is below this fraction of
 /// `newton_tol`. The accelerations move by beta' dq (beta' ~ 1/h^2), so a Newton error that is small
@@ -135,7 +136,7 @@ pub(crate) fn try_step<P: MbsProblem>(
         p.mass(&st.q, &mut ws.mass);
         for i in 0..n {
             let row = &ws.mass[i * n..(i + 1) * n];
-            let ma: f64 = row.iter().zip(&st.a).map(|(m, a)| m * a).sum();
+            let ma = dot(row, &st.a);
             ws.rhs[i] = ma - ws.f[i];
         }
         for r in 0..nc {
@@ -229,6 +230,25 @@ pub(crate) fn try_step<P: MbsProblem>(
         prev = dq_norm;
     }
     Err(StepFail::NoConvergence { stale: !fresh })
+}
+
+/// Dot product with four independent partial sums (the sequential sum is bound by the latency of
+/// the additions; the mass rows are long and mostly zero).
+fn dot(x: &[f64], y: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (xc, yc) = (x.chunks_exact(4), y.chunks_exact(4));
+    let tail: f64 = xc
+        .remainder()
+        .iter()
+        .zip(yc.remainder())
+        .map(|(a, b)| a * b)
+        .sum();
+    for (a, b) in xc.zip(yc) {
+        for k in 0..4 {
+            acc[k] += a[k] * b[k];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
 /// Weighted RMS local error estimate of the positions of the step just taken from `ws.base`.
