@@ -84,6 +84,15 @@ fn creep_takes_large_steps_release_is_quasi_static_and_the_swing_is_resolved() {
         "release {t_rel} s vs {t_rel_analytic} s"
     );
     assert!(mean_step >= 1e-3, "mean creep step {mean_step:e} s");
+    // large steps must stay cheap: the reused Newton matrix carries the creep (measured: 1.03
+    // iterations per step, a matrix build every 145 steps)
+    let iterations = creep.newton_iterations as f64 / creep.steps as f64;
+    let builds = creep.jacobian_evaluations as f64 / creep.steps as f64;
+    assert!(
+        iterations < 1.5,
+        "{iterations} Newton iterations per creep step"
+    );
+    assert!(builds < 0.02, "{builds} matrix builds per creep step");
     // the event restarts the step small
     let h_restart = integ.state().h;
     println!("proposed step after the release: {h_restart:e} s");
