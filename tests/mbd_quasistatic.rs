@@ -4,7 +4,8 @@
 //! and the stiff sticking friction are unresolved and numerically damped, not error), locate the
 //! release at the quasi-static analytic time, restart with a small step, resolve the swing (impact
 //! time as in a fine-step reference run and as the closed form of the free swing) and grow the step
-//! again once the cradle rests on the stop.
+//! again once the cradle rests on the stop. A flexible cantilever under a slow ramp
+//! (tests/models/quasistatic_bimetal.toml) follows its static deflection at h_max steps.
 
 mod common;
 
@@ -169,4 +170,39 @@ fn creep_takes_large_steps_release_is_quasi_static_and_the_swing_is_resolved() {
         s1
     );
     assert!(mean_rest >= 1e-3, "mean step at rest {mean_rest:e} s");
+}
+
+/// The flexible cantilever of tests/models/quasistatic_bimetal.toml under a tip load ramped over
+/// 100 s follows the static deflection F(t) L^3 / (3 EI) with steps at h_max: its modes (410 Hz
+/// and up) are not resolved and not taken for error.
+#[test]
+fn flexible_cantilever_under_a_slow_ramp_follows_the_static_deflection_at_large_steps() {
+    let (c_f, l, ei) = (1e-3_f64, 0.03_f64, 1.7e11 * 5.208333333e-14);
+    let model = common::model("quasistatic_bimetal");
+    let mut sys = model.build().unwrap();
+    let tip = sys.marker_index("bimetal/tip").unwrap();
+    let mut integ = Integrator::new(&mut sys, model.settings.clone()).unwrap();
+    let y0 = sys.markers[tip]
+        .eval(&integ.state().q, &integ.state().v)
+        .r
+        .y;
+    let mut worst: f64 = 0.0;
+    for k in 1..=10 {
+        let t = 10.0 * f64::from(k);
+        while next_event(&mut sys, &mut integ, t).is_some() {}
+        let st = integ.state();
+        let y = sys.markers[tip].eval(&st.q, &st.v).r.y - y0;
+        let y_static = c_f * t * l.powi(3) / (3.0 * ei);
+        worst = worst.max((y - y_static).abs() / y_static);
+    }
+    let st = integ.state();
+    let mean_step = 100.0 / st.stats.steps as f64;
+    println!(
+        "worst relative deviation from the static deflection {worst:.2e}; mean step {mean_step:.3e} s; {:?}",
+        st.stats
+    );
+    assert!(mean_step >= 1e-3, "mean step {mean_step:e} s");
+    // the quasi-static lag of the damped first mode, 2 zeta / omega_1 = 1.6e-5 s, is 1.6e-6 of the
+    // deflection at 10 s (measured 1.5e-6); bound: ten times that
+    assert!(worst < 1.6e-5, "deviation {worst:e}");
 }
