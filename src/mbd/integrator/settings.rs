@@ -8,8 +8,9 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum JacobianStrategy {
-    /// Keep the factorized matrix across iterations and steps; rebuild only when Newton converges
-    /// slowly or fails, or the step size changed by more than a factor `jacobian_h_ratio`.
+    /// Keep the factorized matrix across iterations and steps; rebuild when the contraction of the
+    /// Newton corrections exceeds 0.01 (for the next step), when Newton converges slowly or fails,
+    /// or when the step size changed by more than a factor `jacobian_h_ratio`.
     #[default]
     Reuse,
     /// Rebuild and refactor in every Newton iteration (full Newton; reference for benchmarks).
@@ -28,14 +29,15 @@ pub struct Settings {
     pub atol_q: f64,
     /// Absolute tolerance on velocities, m/s or rad/s, default 1e-6.
     pub atol_v: f64,
-    /// First step size, s, default 1e-5.
+    /// First step size, and the largest step after an event (restart), s, default 1e-5.
     pub h_init: f64,
     /// Smallest step size before giving up, s, default 1e-14.
     pub h_min: f64,
     /// Largest step size, s, default 1e-2.
     pub h_max: f64,
     /// Newton stops when the weighted RMS of the position correction is below this (in units of the
-    /// error tolerance), default 1e-3.
+    /// error tolerance), or when the remaining error estimated from the convergence rate is below a
+    /// tenth of it, default 1e-3.
     pub newton_tol: f64,
     /// ... and the scaled constraint residual max |Psi_i| / scale_i is below this, default 1e-12.
     pub phi_tol: f64,
