@@ -83,7 +83,7 @@ fn evaluate<P: MbsProblem>(
     p.constraints(t, q, &v, None, topo, &mut e.ce);
     p.mass(q, &mut e.m);
     e.mlu
-        .factor(&e.m)
+        .factor(&mut e.m.clone())
         .map_err(|column| MbdError::Singular { t, column })?;
     let mut tmp = vec![0.0; n];
     let nr = rows.len();
@@ -108,7 +108,7 @@ fn evaluate<P: MbsProblem>(
             }
         }
         let mut lu = Lu::new(nr);
-        lu.factor(&a).map_err(|column| MbdError::Singular {
+        lu.factor(&mut a.clone()).map_err(|column| MbdError::Singular {
             t,
             column: n + column,
         })?;
@@ -164,7 +164,7 @@ fn project<P: MbsProblem>(
                     .sum();
             }
         }
-        if lu.factor(&a).is_err() {
+        if lu.factor(&mut a.clone()).is_err() {
             return;
         }
         lu.solve(&mut b, &mut tmp);
@@ -272,7 +272,7 @@ pub fn static_equilibrium<P: MbsProblem>(
             for (k, &row) in rows.iter().enumerate() {
                 b[n + k] = -e.ce.phi[row];
             }
-            let ok = lu.factor(&a).is_ok();
+            let ok = lu.factor(&mut a.clone()).is_ok();
             if ok {
                 lu.solve(&mut b, &mut tmp);
                 for i in 0..n {
