@@ -431,7 +431,7 @@ impl Integrator {
                 _ => sgn(self.ws.g_new[k], fallback),
             };
         }
-        if resp.impact.is_some() {
+        if resp.impact.is_some() && !resp.rearm {
             // the impact reversed the approach: g_i sits at the round-off level on the crossed side and
             // moves back; its sign is taken from the next accepted step (a rebound and a new approach
             // within one step would otherwise be missed)
