@@ -89,7 +89,8 @@ fn state_saved_mid_opening_continues_bit_identically() {
     let dt = 1e-5;
     let step = |s: &mut Simulation, t: f64| {
         s.set_real(1, amp * (w * t).sin()).unwrap();
-        s.set_input_derivative(1, 1, amp * w * (w * t).cos()).unwrap();
+        s.set_input_derivative(1, 1, amp * w * (w * t).cos())
+            .unwrap();
         s.do_step(t, dt).unwrap();
     };
     let outputs = |s: &mut Simulation| -> Vec<u64> {

@@ -93,8 +93,10 @@ fn instantaneous_release_at_1_2_ii_but_not_at_0_8_ii() {
         assert_eq!(b.state.tripped, trips, "{x} Ii");
         if trips {
             assert_eq!(b.state.trip_cause, TripCause::Magnetic);
+            // the armature starts at sqrt(2) Ii (3.136 ms into the first half-wave); at 1.2 Ii its
+            // pull is only a little above the preload, and the latch goes within the first period
             println!("1.2 Ii: released at {:.4} ms", b.state.trip_time * 1e3);
-            assert!(b.state.trip_time < 0.01);
+            assert!(b.state.trip_time < 0.02);
         }
     }
 }
@@ -113,4 +115,37 @@ fn hotter_ambient_trips_sooner() {
     let (t40, t50) = (trip(313.15), trip(323.15));
     println!("1.30 Ir cold: {t40:.1} s at 40 degC, {t50:.1} s at 50 degC");
     assert!(t50 < t40);
+}
+
+/// The thermal calibration places the dial with two properties of the mechanism (the bimetal's push at
+/// the latch release in quasi-static creep and the tip travel from first touch to release): measured
+/// here on the model, they must agree with the parameters.
+#[test]
+fn thermal_calibration_values_match_the_mechanism() {
+    use flextrip::breaker::mechanism::Mode;
+    use flextrip::physics::thermal::BIMETAL;
+    let p = Params::default();
+    let ir = p.ir();
+    let mut b = Breaker::new(p, &model()).unwrap();
+    let (mut push, mut travel) = (0.0, 0.0);
+    let mut t = 0.0;
+    while b.mechanism().st.mode == Mode::Static && t < 600.0 {
+        // the last held state before the mechanism moves
+        let bim = &b.params().bimetal;
+        let f = bim.free_deflection(b.state.temperatures[BIMETAL]);
+        push = b.bimetal_force();
+        travel = f - push / bim.tip_stiffness() - b.calibration().tripbar_gap;
+        b.state.current = 2.0 * ir;
+        b.advance(t, t + 0.5).unwrap();
+        t += 0.5;
+    }
+    let p = b.params();
+    println!(
+        "push at release {push:.4} N (parameter {:.4} N), tip travel {:.4} mm (parameter {:.4} mm)",
+        p.latch_release_force,
+        travel * 1e3,
+        p.latch_release_travel * 1e3
+    );
+    assert!((push - p.latch_release_force).abs() < 0.05 * p.latch_release_force);
+    assert!((travel - p.latch_release_travel).abs() < 0.05 * p.latch_release_travel);
 }

@@ -59,8 +59,13 @@ pub const BLOW_OPEN_WAKE: f64 = 0.5;
 const STATIC_TOL: f64 = 1e-7;
 /// Newton iterations allowed for a static equilibrium.
 const STATIC_ITER: usize = 60;
-/// Resolution of the located thermal release instant, s.
-const RELEASE_TOL: f64 = 1e-6;
+/// Time after the latch release after which an opened mechanism (the arm has reached its open stop)
+/// is held open even if parts still move (rebounds, the bimetal still pushing the loose trip bar), s:
+/// the opening takes 3-8 ms (DESIGN 5.1), nothing the outputs show changes afterwards.
+const HOLD_AFTER: f64 = 30e-3;
+/// Largest internal step of the mechanism integrator, s: slow phases (the bimetal pushing the trip bar
+/// and latch over seconds) take steps this long; the error control shortens them for the fast ones.
+const MAX_STEP: f64 = 1e-4;
 
 /// How the mechanism is built.
 #[derive(Clone, Debug, PartialEq)]
@@ -420,6 +425,10 @@ pub struct MechState {
     pub released: bool,
     /// The open stop has been reached once.
     pub at_open_stop: bool,
+    /// The latch face has been taken out by the thermal release.
+    pub latch_disengaged: bool,
+    /// Breaker time of the latch release, s (-1 before).
+    pub release_time: f64,
     /// Steps, rejected steps and Newton iterations of integrators before the present one.
     pub stats_base: [u64; 3],
     /// Kinematic outputs.
@@ -445,6 +454,8 @@ pub struct Mechanism {
     armature_threshold: f64,
     /// Free length of the bimetal, m.
     bimetal_length: f64,
+    /// Stiffness of the latch face contact as in the model, N/m^e.
+    latch_stiffness: f64,
     /// The state of the last checkpoint.
     backup: Option<Backup>,
 }
@@ -487,6 +498,7 @@ impl Mechanism {
         let mut model = model.clone();
         model.settings.rtol = opt.rtol;
         model.settings.rho_inf = opt.rho_inf;
+        model.settings.h_max = model.settings.h_max.max(MAX_STEP);
         let bim_entry = need(
             model
                 .flex_bodies
@@ -616,6 +628,8 @@ impl Mechanism {
                 quiet_since: -1.0,
                 released: false,
                 at_open_stop: false,
+                latch_disengaged: false,
+                release_time: -1.0,
                 stats_base: [0; 3],
                 kin: Kinematics::default(),
             },
@@ -624,8 +638,10 @@ impl Mechanism {
             r_k,
             armature_threshold: f64::INFINITY,
             bimetal_length,
+            latch_stiffness: 0.0,
             backup: None,
         };
+        m.latch_stiffness = m.sys.contacts[m.ix.latch_face].stiffness;
         m.settle(0.0, &drive)?;
         m.k0 = m.marker_position(m.ix.k_marker);
         m.fk0 = contact_force(&m.sys, m.ix.contact_k, &m.st.q_held, &zero);
@@ -788,8 +804,12 @@ impl Mechanism {
         let integ = s.integrator.take().ok_or_else(|| {
             MechanismError::Model("the saved mechanism state has no integrator state".into())
         })?;
-        self.integ.set_state(integ).map_err(MechanismError::Engine)?;
+        self.integ
+            .set_state(integ)
+            .map_err(MechanismError::Engine)?;
+        let off = s.latch_disengaged;
         self.st = s;
+        self.disengage_latch(off);
         Ok(())
     }
 
@@ -841,6 +861,7 @@ impl Mechanism {
             self.st.clone_from(&b.st);
             // same dimensions by construction: cannot fail
             let _ = self.integ.set_state(b.integ.clone());
+            self.disengage_latch(self.st.latch_disengaged);
         }
     }
 
@@ -904,6 +925,14 @@ impl Mechanism {
         } else {
             b
         }
+    }
+
+    /// Takes the latch face out of (or back into) the model: the thermal release lets the cradle go
+    /// at the located instant instead of integrating the seconds-long creep of trip bar and latch.
+    fn disengage_latch(&mut self, off: bool) {
+        self.st.latch_disengaged = off;
+        self.sys.contacts[self.ix.latch_face].stiffness =
+            if off { 0.0 } else { self.latch_stiffness };
     }
 
     /// Whether the bimetal pushes (or is about to push) on the trip bar at free deflection `f` (m).
@@ -975,6 +1004,7 @@ impl Mechanism {
         f0: f64,
         f1: f64,
         wake_at: Option<f64>,
+        thermal_release_at: Option<f64>,
         max_piece: f64,
         events: &mut Vec<MechEvent>,
         pieces: &mut Vec<(f64, f64)>,
@@ -996,11 +1026,24 @@ impl Mechanism {
             let mut start = wake_at;
             let touching = self.bimetal_touches(f0.max(f1));
             if touching {
-                // quasi-static creep: is there a latched equilibrium at t1?
-                let end = start.unwrap_or(t1);
-                if let Some(tr) = self.creep(t0, end, &drive_at)? {
-                    start = Some(start.map_or(tr, |s| s.min(tr)));
-                }
+                // quasi-static creep of bimetal, trip bar and latch: the equilibrium at the end of the
+                // interval (or at the release) for the outputs; where the solver does not converge
+                // (the trip bar lifting off its rest, the latch starting to slide) the last one is kept
+                let end = [start, thermal_release_at]
+                    .into_iter()
+                    .flatten()
+                    .fold(t1, f64::min);
+                self.latched_equilibrium(end, &drive_at(end));
+            }
+            if let Some(tr) = thermal_release_at
+                && start.is_none_or(|s| tr <= s)
+            {
+                // the thermal release: the latch lets go of the cradle
+                self.disengage_latch(true);
+                self.st.released = true;
+                self.st.release_time = tr;
+                events.push(MechEvent::LatchReleased(tr));
+                start = Some(tr);
             }
             match start {
                 None => {
@@ -1070,32 +1113,8 @@ impl Mechanism {
         Ok(())
     }
 
-    /// Quasi-static creep over (t0, t1]: re-solves the latched equilibrium at t1. Returns the located
-    /// release time when no latched equilibrium is left (the held configuration is then the last
-    /// latched one), `None` when the latch still holds at t1.
-    fn creep(
-        &mut self,
-        t0: f64,
-        t1: f64,
-        drive_at: &dyn Fn(f64) -> Drive,
-    ) -> Result<Option<f64>, MechanismError> {
-        if self.latched_equilibrium(t1, &drive_at(t1)) {
-            return Ok(None);
-        }
-        // bisection for the last latched instant
-        let (mut lo, mut hi) = (t0, t1);
-        while hi - lo > RELEASE_TOL {
-            let mid = 0.5 * (lo + hi);
-            if self.latched_equilibrium(mid, &drive_at(mid)) {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        Ok(Some(hi))
-    }
-
     /// Tries the static equilibrium at `t`; keeps it and returns true when the latch still holds.
+    #[allow(clippy::must_use_candidate)]
     fn latched_equilibrium(&mut self, t: f64, drive: &Drive) -> bool {
         let saved = self.st.q_held.clone();
         let r = self.settle(t, drive);
@@ -1121,6 +1140,7 @@ impl Mechanism {
                     && contact_force(&self.sys, c, &s.q, &s.v) == 0.0 =>
             {
                 self.st.released = true;
+                self.st.release_time = t;
                 events.push(MechEvent::LatchReleased(t));
             }
             EventSource::ContactGap(c) if c == self.ix.contact_k => {
@@ -1149,6 +1169,12 @@ impl Mechanism {
     /// Holds the mechanism once it has been at rest for [`REST_TIME`]: Rest after a trip, Static when
     /// it is latched and closed again and the current-driven loads are small.
     fn check_rest(&mut self, t: f64, i: f64, events: &mut Vec<MechEvent>) {
+        if self.st.released && self.st.at_open_stop && t - self.st.release_time > HOLD_AFTER {
+            self.hold(Mode::Rest);
+            self.update_kinematics();
+            events.push(MechEvent::AtRest(t));
+            return;
+        }
         let s = self.integ.state();
         let n = s.v.len();
         let mut m = vec![0.0; n * n];
@@ -1170,9 +1196,11 @@ impl Mechanism {
         }
         if self.st.released {
             self.hold(Mode::Rest);
+            self.update_kinematics();
             events.push(MechEvent::AtRest(t));
         } else if self.st.kin.latched && self.st.kin.closed && self.quiet_loads(i) {
             self.hold(Mode::Static);
+            self.update_kinematics();
         }
     }
 

@@ -556,7 +556,12 @@ impl Breaker {
         } else {
             None
         };
-        let max_piece = if was_static && wake.is_none() {
+        let thermal = if was_static && !self.state.tripped {
+            self.thermal_release_time(t0, t1, f0, f1)
+        } else {
+            None
+        };
+        let max_piece = if was_static && wake.is_none() && thermal.is_none() {
             t1 - t0
         } else {
             ARC_PIECE
@@ -573,6 +578,7 @@ impl Breaker {
             f0,
             f1,
             wake.map(|w| w.0),
+            thermal,
             max_piece,
             &mut mev,
             &mut pieces,
@@ -588,7 +594,7 @@ impl Breaker {
                 reason: e.to_string(),
             });
         }
-        if was_static && self.mech.st.mode == Mode::Dynamic {
+        if was_static && self.mech.st.mode != Mode::Static {
             let (time, cause) = match wake {
                 Some((tw, c)) if pieces.first().is_some_and(|p| p.0 <= tw) => (tw, c),
                 _ => (pieces.first().map_or(t0, |p| p.0), TripCause::Thermal),
@@ -696,6 +702,24 @@ impl Breaker {
         self.state.current = current_at(t1);
         self.state.current_derivative = 0.0;
         Ok(())
+    }
+
+    /// The thermal release in [`t0`, `t1`], located on the linear bimetal deflection `f0` -> `f1` (m): the
+    /// push of Eq. (11) on the trip bar, k_c (f - gap - travel), reaches the push at which the mechanism
+    /// releases (both from the mechanism: [`Params::latch_release_force`],
+    /// [`Params::latch_release_travel`]). The creep of trip bar and latch itself is quasi-static.
+    fn thermal_release_time(&self, t0: f64, t1: f64, f0: f64, f1: f64) -> Option<f64> {
+        let p = self.params();
+        let target = self.calibration.tripbar_gap
+            + p.latch_release_travel
+            + p.latch_release_force / p.bimetal.tip_stiffness();
+        if f0 >= target {
+            Some(t0)
+        } else if f1 >= target && f1 > f0 {
+            Some(t0 + (t1 - t0) * (target - f0) / (f1 - f0))
+        } else {
+            None
+        }
     }
 
     /// First time in [`t0`, `t1`] at which the current-driven loads exceed the mechanism's Static

@@ -123,8 +123,9 @@ impl Default for Params {
                 youngs_modulus: 1.7e11,
                 flat_temperature: 293.15,
             },
-            latch_release_force: 2.5,
-            latch_release_travel: 0.3e-3,
+            // the default mechanism's (tests/breaker_release.rs measures both on fmu/resources/mccb.toml)
+            latch_release_force: 3.19,
+            latch_release_travel: 0.52e-3,
             flexible: true,
             flex_modes: 4,
             solver_rtol: 1e-6,

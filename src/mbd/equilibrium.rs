@@ -108,10 +108,11 @@ fn evaluate<P: MbsProblem>(
             }
         }
         let mut lu = Lu::new(nr);
-        lu.factor(&mut a.clone()).map_err(|column| MbdError::Singular {
-            t,
-            column: n + column,
-        })?;
+        lu.factor(&mut a.clone())
+            .map_err(|column| MbdError::Singular {
+                t,
+                column: n + column,
+            })?;
         let mut t2 = vec![0.0; nr];
         lu.solve(&mut b, &mut t2);
         for (k, &row) in rows.iter().enumerate() {
