@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import pathlib
+import sys
 from ctypes import byref
 
 import pytest
@@ -101,3 +102,41 @@ def initialized(slave, vrs, params=None, stop=None, start=0.0):
     f.enterInitializationMode()
     f.exitInitializationMode()
     return f
+
+
+def require(vrs, *names):
+    """Skips the test when the FMU lacks one of these variables (an FMU from before the mechanism was
+    coupled, issue 5), naming the first missing one."""
+    missing = [n for n in names if n not in vrs]
+    if missing:
+        pytest.skip(f"the FMU has no variable '{missing[0]}' (missing: {', '.join(missing)}): "
+                    f"the mechanism is not coupled into this FMU yet")
+
+
+sys.path.insert(0, str(ROOT / "scripts"))
+from flextrip_tools.instance import Package  # noqa: E402
+from flextrip_tools import scenarios  # noqa: E402
+
+
+@pytest.fixture(scope="session")
+def package(fmu_path, unzipdir):
+    """The FMU as a flextrip_tools Package (instances with names, typed parameters, log capture)."""
+    return Package(fmu_path, unzipdir)
+
+
+@pytest.fixture(scope="session")
+def openings(package):
+    """Scenario (b), 1.2 Ii at 10 us steps, run once per session and per variant: openings("flexible"),
+    openings("rigid"), with the log messages recorded."""
+    cache = {}
+
+    def get(variant):
+        if variant not in cache:
+            require(package.vr, *scenarios.NEEDS_OPENING)
+            # 19 ms past the release: beyond the 20 ms current zero, so that the open pole re-strikes
+            # twice under the imposed sine (the log must name only the first)
+            cache[variant] = scenarios.instantaneous_opening(package, flexible=(variant == "flexible"),
+                                                             after_release=19e-3, log=True)
+        return cache[variant]
+
+    return get

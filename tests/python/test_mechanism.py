@@ -1,0 +1,77 @@
+"""Scenario (b) of issue 5 through fmpy: the instantaneous trip at 1.2 Ii (50 Hz from a current zero, 10 us
+steps with the input derivative) opens the contacts with the DESIGN 5.1 timing, speed and stroke; the
+events are logged in category logEvents."""
+import math
+import re
+
+from conftest import require
+
+
+def test_instantaneous_trip_opens_inside_the_design_ranges(openings):
+    op = openings("flexible")
+    rel, sep, full = op.trip_time, op.separation, op.full_open
+    print(f"\n1.2 Ii, 10 us steps ({op.label}): latch release at {rel * 1e3:.3f} ms (cause {op.trip_cause}), "
+          f"contact separation +{(sep - rel) * 1e3:.3f} ms, full opening +{(full - rel) * 1e3:.3f} ms; "
+          f"max contact speed {op.max_speed:.3f} m/s; opening {math.degrees(op.final_angle):.2f} deg, "
+          f"gap {op.final_gap * 1e3:.3f} mm (angle spread over the last 2 ms {op.settled * 100:.3f} %)")
+    assert op.trip_cause == 1
+    # released on the first rise where |i| = sqrt(2) Ii (the chord over 10 us steps: within a step)
+    assert abs(rel - math.asin(1 / 1.2) / (2 * math.pi * 50)) < 1e-5
+    assert 1e-3 <= sep - rel <= 3e-3
+    assert 3e-3 <= full - rel <= 8e-3
+    assert 2.0 <= op.max_speed <= 5.0
+    assert 30.0 <= math.degrees(op.final_angle) <= 60.0
+    assert 8e-3 <= op.final_gap <= 20e-3
+    # the final value is final: the arm rests at its open stop at the end of the run
+    assert op.settled < FULL_OPEN_SETTLED
+
+
+# the angle may still ring on the stop; 2 % is the band that defines full opening itself
+FULL_OPEN_SETTLED = 0.02
+
+
+def test_closed_contacts_do_not_move_before_the_release(openings):
+    op = openings("flexible")
+    before = op.t < op.trip_time
+    a, g, fk = (op.y[n][before] for n in ("contact.angle", "contact.gap", "contact.force"))
+    print(f"\nbefore release ({before.sum()} points): |angle| <= {abs(a).max():.3e} rad, gap <= {g.max():.3e} m, "
+          f"contact force {fk.min():.3f}...{fk.max():.3f} N")
+    assert abs(a).max() < 1e-6 and g.max() == 0.0
+    # DESIGN 5.1: pressed with F_K = 19 N; the repulsion at 2.7 kA peak unloads it only a little
+    assert 10.0 < fk.min() and fk.max() < 25.0
+
+
+EVENTS = {
+    "latch release": r"latch released.*magnetic",
+    "contact separation": r"separat",
+    "arc ignition": r"arc.*ignit|ignit.*arc",
+    "arc extinction": r"extinguish|extinct",
+    "open stop": r"open stop|at the stop|stop",
+}
+
+
+def test_the_opening_events_are_logged_once_each_in_log_events(openings):
+    op = openings("flexible")
+    ev = [(c, m) for _, c, m in op.messages if c == "logEvents"]
+    print("\nlogEvents:\n  " + "\n  ".join(m for _, m in ev))
+    for what, pattern in EVENTS.items():
+        hits = [m for _, m in ev if re.search(pattern, m, re.IGNORECASE)]
+        assert hits, f"no logEvents message for the {what} (pattern {pattern!r})"
+    # the imposed sine goes on after the extinction at the 10 ms current zero: the open pole re-strikes
+    # on every half-wave that follows; only the first is logged
+    restrikes = [m for _, m in ev if re.search(r"re-?strike", m, re.IGNORECASE)]
+    assert len(restrikes) == 1, restrikes
+
+
+def test_rigid_variant_opens_inside_the_design_ranges_too(openings, vrs):
+    require(vrs, "flexible")
+    op = openings("rigid")
+    rel = op.trip_time
+    print(f"\n1.2 Ii rigid: separation +{(op.separation - rel) * 1e3:.3f} ms, full opening "
+          f"+{(op.full_open - rel) * 1e3:.3f} ms, max speed {op.max_speed:.3f} m/s, "
+          f"{math.degrees(op.final_angle):.2f} deg, gap {op.final_gap * 1e3:.3f} mm")
+    assert 1e-3 <= op.separation - rel <= 3e-3
+    assert 3e-3 <= op.full_open - rel <= 8e-3
+    assert 2.0 <= op.max_speed <= 5.0
+    assert 30.0 <= math.degrees(op.final_angle) <= 60.0
+    assert 8e-3 <= op.final_gap <= 20e-3
