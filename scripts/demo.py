@@ -1,5 +1,8 @@
 """FlexTrip demo through fmpy: an overload (thermal release), an instantaneous case (magnetic release)
-and the time-current characteristic. Prints the trip times and writes out/demo.png."""
+and the time-current characteristic (out/demo.png); then the mechanism (issue 5): the instantaneous trip
+at 1.2 Ii opening the contacts, flexible against rigid with the paper's Table 1 quantities, and the 20 kA
+prospective short circuit limited and interrupted by the arc (out/opening_angle.png, short_circuit.png,
+forces.png, velocity_flexible_rigid.png)."""
 import math
 import sys
 
@@ -8,6 +11,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from flextrip_tools import plots, scenarios  # noqa: E402
 from flextrip_tools.instance import ROOT, Package  # noqa: E402
 from flextrip_tools.trip_curve import curve as trip_curve  # noqa: E402
 
@@ -92,6 +96,28 @@ def main():
     png = OUT / "demo.png"
     fig.savefig(png, dpi=110)
     print(f"  plot: {png.relative_to(ROOT)}")
+    mechanism(pkg)
+
+
+def mechanism(pkg):
+    runs, why = scenarios.issue5_runs(pkg, progress)
+    if runs is None:
+        print(f"  mechanism scenarios skipped: {why}")
+        return
+    rigid, flex, sc, fin = runs
+    print("Mechanism (issue 5):")
+    print("  instantaneous trip at 1.2 Ii (50 Hz from a current zero, 10 us steps):")
+    for op in (flex, rigid):
+        print("  " + scenarios.describe_opening(op))
+    print("  " + scenarios.format_table1(rigid, flex).replace("\n", "\n  "))
+    print(f"  max contact speed flexible / rigid = {flex.max_speed / rigid.max_speed:.4f} "
+          f"(paper Table 1: {2.59 / 2.97:.4f})")
+    print("  20 kA prospective short circuit at 400 V, pf 0.25, closing at a voltage zero (10 us steps):")
+    print("    " + scenarios.describe_short_circuit(sc, fin))
+    for name, _, fig in plots.figures(rigid, flex, sc):
+        fig.savefig(OUT / name, dpi=110)
+        plots.plt.close(fig)
+        print(f"  plot: {(OUT / name).relative_to(ROOT)}")
 
 
 if __name__ == "__main__":

@@ -183,3 +183,36 @@ def short_circuit(pkg, h: float = 1e-5, flexible: bool | None = None, src: Sourc
     times = list(b.dostep_times)
     b.close()
     return res, fin, times
+
+
+def describe_opening(op: Opening) -> str:
+    rel = op.trip_time
+    return (f"{op.label:>8}: latch release {rel * 1e3:7.3f} ms (cause {op.trip_cause}), separation "
+            f"+{(op.separation - rel) * 1e3:.3f} ms, full opening +{(op.full_open - rel) * 1e3:.3f} ms, "
+            f"max contact speed {op.max_speed:.3f} m/s, {math.degrees(op.final_angle):.2f} deg, "
+            f"gap {op.final_gap * 1e3:.2f} mm")
+
+
+def describe_short_circuit(res: ShortCircuit, fin: dict) -> str:
+    pk = max(abs(x) for x in res.prospective)
+    return (f"peak {res.peak / 1e3:.2f} kA ({res.peak / pk:.3f} x the {pk / 1e3:.2f} kA prospective), "
+            f"I2t {fin['i2t'] / 1e3:.1f} kA2s, latch release {res.trip_time * 1e3:.3f} ms, arcing "
+            f"{res.arcing_time * 1e3:.3f} ms, break time {res.break_time * 1e3:.3f} ms, peak arc voltage "
+            f"{res.u_arc_peak:.1f} V, arc energy {fin['arc.energy'] / 1e3:.3f} kJ "
+            f"(master's integral {res.energy_master / 1e3:.3f} kJ)")
+
+
+def issue5_runs(pkg, progress=None):
+    """Scenarios (b) flexible and rigid and (c), as used by the demo and the documentation plots; None
+    when the FMU lacks a variable they need (the name is in the returned message instead)."""
+    missing = pkg.missing(*NEEDS_OPENING, *NEEDS_SHORT_CIRCUIT)
+    if missing:
+        return None, f"the FMU has no variable '{missing[0]}': the mechanism is not coupled into it"
+    say = progress or (lambda _: None)
+    say("instantaneous trip 1.2 Ii, flexible mechanism, 10 us steps")
+    flex = instantaneous_opening(pkg, flexible=True)
+    say("instantaneous trip 1.2 Ii, rigid mechanism, 10 us steps")
+    rigid = instantaneous_opening(pkg, flexible=False)
+    say("20 kA prospective short circuit, voltage-coupled master, 10 us steps")
+    sc, fin, _ = short_circuit(pkg, h=1e-5)
+    return (rigid, flex, sc, fin), ""
