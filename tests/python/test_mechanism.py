@@ -46,7 +46,7 @@ EVENTS = {
     "contact separation": r"separat",
     "arc ignition": r"arc.*ignit|ignit.*arc",
     "arc extinction": r"extinguish|extinct",
-    "open stop": r"open stop|at the stop|stop",
+    "open stop": r"open stop",
 }
 
 
