@@ -153,7 +153,8 @@ class ShortCircuit(Result):
     trip_time: float = math.nan  # latch release, s (FMU's trip.time)
     ignition: float = math.nan  # arc ignition, s: middle of the step where arc.active turned true
     interruption: float = math.nan  # final interruption: the current zero after which the arc is out, s
-    energy_master: float = 0.0  # the master's own trapezoidal integral of u i while arcing, J
+    energy_master: float = 0.0  # the master's own trapezoidal integral of the arc's u i while arcing, J
+    energy_pole: float = 0.0  # the same for the whole pole voltage (arc + ohmic drop of the path), J
     i2t_master: float = 0.0  # the master's own trapezoidal integral of i^2, A^2 s
     u_arc_peak: float = 0.0  # largest |voltage| while arcing, V
     restarts: int = 0  # steps that began with the arc burning at a zero current (re-ignition checks)
@@ -173,15 +174,19 @@ class ShortCircuit(Result):
 
 
 def run_voltage_coupled(breaker, src: Source, t_end: float, h: float, record=(), after_interruption=None,
-                        progress=None) -> ShortCircuit:
+                        r_series=None, progress=None) -> ShortCircuit:
     """Runs the circuit with `breaker` (a flextrip_tools.instance.Breaker) from t = 0 for t_end s at steps
     h, the pole voltage fed back (see the module doc); stops `after_interruption` s after the final
-    interruption when given. `record` names further Real outputs kept per step in `extra`."""
+    interruption when given. `record` names further Real outputs kept per step in `extra`.
+
+    `r_series(breaker)`, when given, is the ohmic resistance (Ohm) in series with the arc in the pole
+    voltage (the current path); the arc's own energy `energy_master` then leaves out its i^2 R."""
     res = ShortCircuit(extra={k: [] for k in record})
     i, t = 0.0, 0.0
     u, r_pole = breaker.get("voltage", "resistance")
     arcing = breaker.get_bool("arc.active")
     u_held = abs(u)
+    r_ohm = 0.0
     k = 0
     n_est = max(1, round(t_end / h))
     stop_at = t_end
@@ -211,6 +216,7 @@ def run_voltage_coupled(breaker, src: Source, t_end: float, h: float, record=(),
         else:
             i1 = rl_step(src, src.r + r_pole, i, t, hs)
         p_start = u * i if arcing else 0.0
+        q_start = (u - i * r_ohm) * i if arcing else 0.0
         breaker.step(i, hs, (i1 - i) / hs)
         i2_start = i * i
         t += hs
@@ -218,8 +224,11 @@ def run_voltage_coupled(breaker, src: Source, t_end: float, h: float, record=(),
         vals = breaker.get("voltage", "resistance", *record)
         u, r_pole = vals[0], vals[1]
         was_arcing, arcing = arcing, breaker.get_bool("arc.active")
+        if arcing:
+            r_ohm = r_series(breaker) if r_series else 0.0
         if arcing or was_arcing:
-            res.energy_master += hs * (p_start + (u * i if arcing else 0.0)) / 2
+            res.energy_pole += hs * (p_start + (u * i if arcing else 0.0)) / 2
+            res.energy_master += hs * (q_start + ((u - i * r_ohm) * i if arcing else 0.0)) / 2
         res.i2t_master += hs * (i2_start + i * i) / 2
         if arcing:
             res.u_arc_peak = max(res.u_arc_peak, abs(u))

@@ -165,6 +165,15 @@ def format_table1(rigid: Opening, flexible: Opening) -> str:
     return "\n".join(lines)
 
 
+def path_resistance(b) -> float:
+    """The ohmic resistance in series with the arc, Ohm: the current path and the bimetal at their node
+    temperatures, R20 (1 + alpha (T - 293.15 K)) (the FMU's pole law, src/breaker/pole.rs; the arcing
+    pole's `voltage` is i times this plus the arc voltage)."""
+    r20p, r20b, alpha = b.get("path.resistance", "bimetal.resistance", "resistance.tempco")
+    tc, tb = b.get("temperature.conductor", "temperature.bimetal")
+    return (r20p * max(1 + alpha * (tc - 293.15), 0.05) + r20b * max(1 + alpha * (tb - 293.15), 0.05))
+
+
 def short_circuit(pkg, h: float = 1e-5, flexible: bool | None = None, src: Source | None = None,
                   t_end: float = 0.03, after_interruption: float | None = 2e-3, record=SHORT_CIRCUIT,
                   timing: bool = False, log: bool = False, progress=None):
@@ -174,7 +183,8 @@ def short_circuit(pkg, h: float = 1e-5, flexible: bool | None = None, src: Sourc
     p = {} if flexible is None else {"flexible": flexible}
     b = pkg.instance("short-circuit", p, log=log, timing=timing)
     res: ShortCircuit = run_voltage_coupled(b, src, t_end, h, record=[n for n in record if pkg.has(n)],
-                                            after_interruption=after_interruption, progress=progress)
+                                            after_interruption=after_interruption, r_series=path_resistance,
+                                            progress=progress)
     fin = dict(zip(("arc.energy", "arc.duration", "i2t", "trip.time"),
                    b.get("arc.energy", "arc.duration", "i2t", "trip.time")))
     fin["trip.cause"] = b.get_int("trip.cause")
@@ -199,7 +209,7 @@ def describe_short_circuit(res: ShortCircuit, fin: dict) -> str:
             f"I2t {fin['i2t'] / 1e3:.1f} kA2s, latch release {res.trip_time * 1e3:.3f} ms, arcing "
             f"{res.arcing_time * 1e3:.3f} ms, break time {res.break_time * 1e3:.3f} ms, peak arc voltage "
             f"{res.u_arc_peak:.1f} V, arc energy {fin['arc.energy'] / 1e3:.3f} kJ "
-            f"(master's integral {res.energy_master / 1e3:.3f} kJ)")
+            f"(master's integral {res.energy_master / 1e3:.3f} kJ; with the path drop {res.energy_pole / 1e3:.3f} kJ)")
 
 
 def issue5_runs(pkg, progress=None):

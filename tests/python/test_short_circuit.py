@@ -74,7 +74,10 @@ def test_short_circuit_is_limited_and_interrupted_at_a_current_zero(sc):
 def test_arc_energy_and_duration_agree_with_the_masters_integrals(sc):
     res, fin, _ = sc
     e, d = fin["arc.energy"], fin["arc.duration"]
-    print(f"\narc energy: FMU {e:.2f} J, master's integral of u i {res.energy_master:.2f} J "
+    # the arcing pole's voltage is the arc's plus the ohmic drop of the path (src/breaker/model.rs); the
+    # master leaves out that i^2 R (scenarios.path_resistance) to compare with the arc's own energy
+    print(f"\narc energy: FMU {e:.2f} J, master's integral of u i {res.energy_master:.2f} J (whole pole "
+          f"{res.energy_pole:.2f} J) "
           f"({(e / res.energy_master - 1) * 100:+.3f} %); arcing time: FMU {d * 1e3:.4f} ms, master "
           f"{res.arcing_time * 1e3:.4f} ms ({(d / res.arcing_time - 1) * 100:+.3f} %); i2t: FMU "
           f"{fin['i2t']:.1f} A2s, master {res.i2t_master:.1f} A2s")
