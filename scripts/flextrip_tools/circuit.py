@@ -120,8 +120,10 @@ class Result:
     extra: dict = field(default_factory=dict)
 
 
-def run(breaker, src: Source, t_end: float, h: float, record=("force.electromagnet",), progress=None) -> Result:
-    """Runs the circuit with `breaker` (a flextrip_tools.instance.Breaker) for t_end s at steps h."""
+def run(breaker, src: Source, t_end: float, h: float, record=("force.electromagnet",), progress=None,
+        until=None) -> Result:
+    """Runs the circuit with `breaker` (a flextrip_tools.instance.Breaker) for t_end s at steps h, or
+    until `until(breaker)` is true after a step."""
     res = Result(extra={k: [] for k in record})
     i = 0.0
     t = 0.0
@@ -140,6 +142,8 @@ def run(breaker, src: Source, t_end: float, h: float, record=("force.electromagn
             res.extra[name].append(v)
         if progress and k % max(1, n // 10) == 0:
             progress(k, n)
+        if until is not None and until(breaker):
+            break
     return res
 
 
@@ -156,7 +160,9 @@ class ShortCircuit(Result):
     energy_master: float = 0.0  # the master's own trapezoidal integral of the arc's u i while arcing, J
     energy_pole: float = 0.0  # the same for the whole pole voltage (arc + ohmic drop of the path), J
     i2t_master: float = 0.0  # the master's own trapezoidal integral of i^2, A^2 s
+    arc_time_master: float = 0.0  # the master's own sum of the time with arc.active, s (trapezoidal)
     u_arc_peak: float = 0.0  # largest |voltage| while arcing, V
+    reclosures: int = 0  # times the arc went out without a current zero (the contacts touched again)
     restarts: int = 0  # steps that began with the arc burning at a zero current (re-ignition checks)
 
     @property
@@ -165,6 +171,7 @@ class ShortCircuit(Result):
 
     @property
     def arcing_time(self) -> float:
+        """From the first arc ignition to the final extinction, s (bounces of the contacts included)."""
         return self.interruption - self.ignition
 
     @property
@@ -213,8 +220,10 @@ def run_voltage_coupled(breaker, src: Source, t_end: float, h: float, record=(),
                     # the step ends at the current zero (not shorter than 1e-6 h: a zero right at the
                     # start is a zero at the start)
                     hs, i1 = max(tz, 1e-6 * h), 0.0
+            at_zero = i1 == 0.0
         else:
             i1 = rl_step(src, src.r + r_pole, i, t, hs)
+            at_zero = False
         p_start = u * i if arcing else 0.0
         q_start = (u - i * r_ohm) * i if arcing else 0.0
         breaker.step(i, hs, (i1 - i) / hs)
@@ -230,16 +239,20 @@ def run_voltage_coupled(breaker, src: Source, t_end: float, h: float, record=(),
             res.energy_pole += hs * (p_start + (u * i if arcing else 0.0)) / 2
             res.energy_master += hs * (q_start + ((u - i * r_ohm) * i if arcing else 0.0)) / 2
         res.i2t_master += hs * (i2_start + i * i) / 2
+        res.arc_time_master += hs * (was_arcing + arcing) / 2
         if arcing:
             res.u_arc_peak = max(res.u_arc_peak, abs(u))
             if math.isnan(res.ignition) and not was_arcing:
                 res.ignition = t - hs / 2
-        if was_arcing and not arcing:
+        if was_arcing and not arcing and at_zero:
             res.interruption = t
             if after_interruption is not None:
                 stop_at = min(t_end, t + after_interruption)
+        elif was_arcing and not arcing:
+            res.reclosures += 1  # out without a current zero: the contacts touched again
         elif arcing and not was_arcing:
             res.interruption = math.nan  # a re-ignition: the earlier interruption was not final
+            stop_at = t_end
         if math.isnan(res.trip_time) and breaker.tripped():
             res.trip_time = breaker.trip_time()
         res.t.append(t)

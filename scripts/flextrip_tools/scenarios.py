@@ -72,6 +72,7 @@ class Opening:
     final_angle: float = math.nan  # rad, at the end of the run
     final_gap: float = math.nan  # m, at the end of the run
     messages: list = field(default_factory=list)
+    arc: np.ndarray | None = None  # arc.active per point, when the FMU has it
 
     def after_release(self) -> np.ndarray:
         return self.t >= self.trip_time
@@ -116,18 +117,22 @@ def instantaneous_opening(pkg, flexible: bool | None = None, multiple: float = 1
     b = pkg.instance(f"opening-{label}", p, log=log)
     amp = math.sqrt(2) * multiple * ii_rms(b)
     names = [n for n in OPENING if pkg.has(n)]
-    rows, ts = [], []
+    rows, ts, arc = [], [], []
+    has_arc = pkg.has("arc.active")
     end = t_max
     while b.t < end - 1e-9 * h:
         sine_step(b, amp, h)
         ts.append(b.t)
         rows.append(b.get(*names))
+        if has_arc:
+            arc.append(b.get_bool("arc.active"))
         if end == t_max and b.tripped():
             end = min(t_max, b.trip_time() + after_release)
     arr = np.array(rows)
     op = Opening(label=label, h=h, t=np.array(ts), y={n: arr[:, k] for k, n in enumerate(names)},
                  trip_time=b.trip_time() if b.tripped() else math.nan,
-                 trip_cause=b.get_int("trip.cause"), messages=list(b.messages))
+                 trip_cause=b.get_int("trip.cause"), messages=list(b.messages),
+                 arc=np.array(arc) if has_arc else None)
     b.close()
     if pkg.has("contact.angle", "contact.gap", "contact.force") and not math.isnan(op.trip_time):
         find_instants(op)

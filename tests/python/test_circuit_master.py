@@ -26,20 +26,37 @@ def test_exact_rl_step_matches_the_analytic_prospective_current():
 def test_20_ka_prospective_peak_is_about_42_ka_and_the_closed_pole_barely_changes_it(fmu_path):
     src = Source()  # 400 V, 20 kA, pf 0.25, closing at voltage zero
     peak = max(abs(src.prospective(k * 1e-6)) for k in range(20000))
-    print(f"prospective peak {peak / 1e3:.2f} kA (IEC 60947-2 peak factor 2.1 -> 42 kA)")
+    print(f"\nprospective peak {peak / 1e3:.2f} kA (IEC 60947-2 peak factor 2.1 -> 42 kA)")
     assert 41e3 < peak < 43e3
-    b = Package(fmu_path).instance("sc")
-    res = run(b, src, 0.02, 1e-5)
-    got = max(abs(x) for x in res.current)
-    r_pole = b.get("resistance")[0]
-    print(f"with the closed pole ({r_pole * 1e3:.3f} mOhm): peak {got / 1e3:.2f} kA; "
-          f"magnetic release at {b.trip_time() * 1e3:.3f} ms")
-    # the pole's resistance (about 0.3 of the source's 5 mOhm) damps the offset: measured 38.3 kA
-    assert 0.9 * peak < got < peak
-    # the armature releases where |i| first reaches sqrt(2) Ii, inside the step that crosses it
+    # the resistance-coupled master while the pole is closed: from the closing to the contact separation
+    pkg = Package(fmu_path)
+    b = pkg.instance("sc", log=True)
+    closed = "contact.gap" not in pkg.vr  # an FMU without the mechanism never opens
+    res = run(b, src, 0.02, 1e-5, record=("resistance",),
+              until=None if closed else lambda b: b.get("contact.gap")[0] > 0)
+    # the resistance each step used is the one at its start: the last step's end (apart) is not one
+    r_max = max(res.extra["resistance"][:-1])
+    # bracket: between the prospective current (pole a short) and the exact R-L current with the largest
+    # pole resistance of the run in series all along
+    i_max_r, lo_hi = 0.0, []
+    for t in res.t:
+        i_max_r = rl_step(src, src.r + r_max, i_max_r, t - 1e-5, 1e-5)
+        lo_hi.append(sorted((i_max_r, src.prospective(t))))
+    outside = max(max(lo - i, i - hi, 0.0) for i, (lo, hi) in zip(res.current, lo_hi))
+    dev = max(abs(i - src.prospective(t)) for t, i in zip(res.t, res.current))
+    print(f"closed pole (up to {r_max * 1e3:.3f} mOhm) until {res.t[-1] * 1e3:.3f} ms: current "
+          f"{res.current[-1] / 1e3:.3f} kA, prospective {src.prospective(res.t[-1]) / 1e3:.3f} kA, largest "
+          f"difference {dev:.1f} A, outside the bracket by {outside:.3f} A; magnetic release at "
+          f"{b.trip_time() * 1e3:.3f} ms")
+    # the pole's resistance is of the order of the source's 1.25 mOhm: over 2 ms it takes a few % off
+    assert outside < 1e-3 * max(abs(x) for x in res.current)
+    assert dev < 0.1 * max(abs(x) for x in res.current)
+    # the armature starts where |i| first reaches sqrt(2) Ii, inside the step that crosses it
     threshold = b.get("calibration.magnetic_threshold")[0]
     k = next(k for k, x in enumerate(res.current) if abs(x) >= threshold)
-    assert b.tripped() and res.t[k] - 1e-5 <= b.trip_time() <= res.t[k]
+    logged = [float(m.split()[2]) for _, c, m in b.messages
+              if c == "logEvents" and ("mechanism moving" in m or "latch released" in m)]
+    assert b.tripped() and res.t[k] - 1e-5 <= logged[0] <= res.t[k]
     b.close()
 
 

@@ -94,15 +94,22 @@ def test_conventional_non_tripping_then_tripping_current(make_slave, vrs):
 def test_instantaneous_release_0_8_ii_does_not_trip_1_2_ii_does(make_slave, vrs):
     f = initialized(make_slave("low"), vrs)
     assert run_ac(f, vrs, 0.8 * II, 0.2)[1] is None
-    g = initialized(make_slave("high"), vrs)
+    high = make_slave("high")
+    g = initialized(high, vrs)
     t, trip = run_ac(g, vrs, 1.2 * II, 0.2)
-    print(f"1.2 Ii: latch released at {trip * 1e3:.3f} ms")
     assert trip is not None and trip < 0.2
     assert g.getInteger([vrs["trip.cause"]])[0] == 1
-    # released on the first rise of the first half-wave, where |i| = sqrt(2) Ii; the input is the sine's
-    # chord over 0.1 ms steps, which puts the crossing within about 1 us of the sine's
+    # the armature starts on the first rise of the first half-wave, where |i| = sqrt(2) Ii (logged as
+    # "mechanism moving"; an FMU without the mechanism releases the latch right there); the input is the
+    # sine's chord over 0.1 ms steps, which puts the crossing within about 1 us of the sine's
+    moving = [float(m.split()[2]) for _, c, m in high.messages if c == "logEvents" and "mechanism moving" in m]
+    start = moving[0] if moving else trip
+    print(f"1.2 Ii: armature moving at {start * 1e3:.3f} ms, latch released at {trip * 1e3:.3f} ms")
     expect = math.asin(1 / 1.2) / (2 * math.pi * 50)
-    assert abs(trip - expect) < 2e-6
+    assert abs(start - expect) < 2e-6
+    # then it travels and lifts the latch (measured 1.16 ms; 2 ms is a plausibility bound, see
+    # test_mechanism.py)
+    assert 0 <= trip - start < 2e-3
     check_opened(g, vrs, t, sine(1.2 * II), cause=1)
     opening_checked(vrs)
 

@@ -50,7 +50,8 @@ def test_short_circuit_is_limited_and_interrupted_at_a_current_zero(sc):
           f"latch release {res.trip_time * 1e3:.3f} ms (cause {fin['trip.cause']}), "
           f"arc ignition {res.ignition * 1e3:.3f} ms, peak current {res.peak / 1e3:.2f} kA "
           f"({res.peak / prospective_peak:.3f} x prospective), I2t {fin['i2t'] / 1e3:.1f} kA2s "
-          f"(master {res.i2t_master / 1e3:.1f} kA2s), arcing time {res.arcing_time * 1e3:.3f} ms, "
+          f"(master {res.i2t_master / 1e3:.1f} kA2s), arcing time {res.arcing_time * 1e3:.3f} ms "
+          f"(ignition to extinction, {res.reclosures} reclosures of bouncing contacts in it), "
           f"break time {res.break_time * 1e3:.3f} ms, peak arc voltage {res.u_arc_peak:.1f} V, "
           f"arc energy {fin['arc.energy'] / 1e3:.3f} kJ")
     assert fin["trip.cause"] == 1
@@ -74,15 +75,16 @@ def test_short_circuit_is_limited_and_interrupted_at_a_current_zero(sc):
 def test_arc_energy_and_duration_agree_with_the_masters_integrals(sc):
     res, fin, _ = sc
     e, d = fin["arc.energy"], fin["arc.duration"]
+    assert res.arc_time_master > 0
     # the arcing pole's voltage is the arc's plus the ohmic drop of the path (src/breaker/model.rs); the
     # master leaves out that i^2 R (scenarios.path_resistance) to compare with the arc's own energy
     print(f"\narc energy: FMU {e:.2f} J, master's integral of u i {res.energy_master:.2f} J (whole pole "
           f"{res.energy_pole:.2f} J) "
-          f"({(e / res.energy_master - 1) * 100:+.3f} %); arcing time: FMU {d * 1e3:.4f} ms, master "
-          f"{res.arcing_time * 1e3:.4f} ms ({(d / res.arcing_time - 1) * 100:+.3f} %); i2t: FMU "
+          f"({(e / res.energy_master - 1) * 100:+.3f} %); time with an arc: FMU {d * 1e3:.4f} ms, master "
+          f"{res.arc_time_master * 1e3:.4f} ms ({(d / res.arc_time_master - 1) * 100:+.3f} %); i2t: FMU "
           f"{fin['i2t']:.1f} A2s, master {res.i2t_master:.1f} A2s")
     assert e == pytest.approx(res.energy_master, rel=0.02)
-    assert d == pytest.approx(res.arcing_time, rel=0.02)
+    assert d == pytest.approx(res.arc_time_master, rel=0.02)
     assert fin["i2t"] == pytest.approx(res.i2t_master, rel=0.02)
 
 
