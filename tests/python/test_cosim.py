@@ -23,9 +23,13 @@ def test_simulate_fmu_with_a_dc_table_trips_thermally(fmu_path):
     assert r["trip.cause"][-1] == 2
     print(f"3 Ir DC through simulate_fmu: trip at {r['trip.time'][-1]:.2f} s")
     assert 25.0 < r["trip.time"][-1] < 110.0
-    # voltage = i R, R of the order of a mOhm
-    assert 0.3 < r["voltage"][-1] < 1.5
-    assert np.all(np.diff(r["temperature.bimetal"]) >= -1e-9)
+    # closed: voltage = i R, R of the order of a mOhm; after the trip the contacts are open and the DC
+    # current the table imposes keeps an arc burning (no current zero): an arc voltage (DESIGN 5.6)
+    closed = r["time"] < r["trip.time"][-1] - 1.0
+    assert np.all((0.3 < r["voltage"][closed]) & (r["voltage"][closed] < 1.5))
+    assert 150.0 < r["voltage"][-1] < 700.0
+    # heating while closed (once open, the contact heat is gone and the strip cools slowly)
+    assert np.all(np.diff(r["temperature.bimetal"][closed]) >= -1e-9)
 
 
 def test_simulate_fmu_with_a_50_hz_table_heats_like_its_rms_dc(fmu_path):
@@ -122,12 +126,19 @@ def test_directional_derivative_of_voltage_is_the_pole_resistance(make_slave, vr
     f.doStep(0.0, 1.0)
     dv, dr = f.getDirectionalDerivative([vrs["voltage"], vrs["resistance"]], [vrs["current"]], [1.0])
     r = f.getReal([vrs["resistance"]])[0]
-    assert dv == r and dr == 0.0
-    # against a finite difference of the output itself
-    v0 = f.getReal([vrs["voltage"]])[0]
+    # against central differences of the outputs themselves
     f.setReal([vrs["current"]], [801.0])
-    v1 = f.getReal([vrs["voltage"]])[0]
-    assert abs((v1 - v0) - dv) < 1e-9
+    v1, r1 = f.getReal([vrs["voltage"], vrs["resistance"]])
+    f.setReal([vrs["current"]], [799.0])
+    v2, r2 = f.getReal([vrs["voltage"], vrs["resistance"]])
+    print(f"dv/di {dv * 1e3:.6f} mOhm (difference {(v1 - v2) / 2 * 1e3:.6f}), R {r * 1e3:.6f} mOhm, dR/di {dr:.3e} "
+          f"Ohm/A (difference {(r1 - r2) / 2:.3e})")
+    assert dv == pytest.approx((v1 - v2) / 2, rel=1e-6)
+    assert dr == pytest.approx((r1 - r2) / 2, rel=1e-5, abs=1e-15)
+    # d(i R)/di = R + i dR/di: the constriction resistance grows as the repulsion (~ i^2) unloads the
+    # contact, a small term at 800 A (measured 2 %)
+    assert dv == pytest.approx(r + 800.0 * dr, rel=1e-6)
+    assert 0.0 <= dv - r < 0.05 * r
 
 
 def test_input_derivative_is_used_inside_the_step(make_slave, vrs):
