@@ -20,6 +20,7 @@ import time
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 from flextrip_tools.circuit import Source, run, run_voltage_coupled  # noqa: E402
 from flextrip_tools.instance import DEFAULT_FMU, Package  # noqa: E402
+from fmpy.fmi1 import FMICallException  # noqa: E402
 
 
 def progress(msg):
@@ -27,17 +28,28 @@ def progress(msg):
 
 
 def once(pkg, h, t_end, after):
+    """One run; a doStep that fails ends it and is reported (time and the FMU's last log message)."""
     coupled = pkg.has("arc.active")
-    b = pkg.instance("bench", timing=True)
+    b = pkg.instance("bench", timing=True, log=True)
     start = time.perf_counter()
-    if coupled:
-        res = run_voltage_coupled(b, Source(), t_end, h, after_interruption=after)
-    else:
-        res = run(b, Source(), t_end, h, record=())
+    failed = None
+    try:
+        if coupled:
+            res = run_voltage_coupled(b, Source(), t_end, h, after_interruption=after)
+        else:
+            res = run(b, Source(), t_end, h, record=())
+    except FMICallException as e:
+        failed = f"{e} at t = {b.t:.9f} s: {b.messages[-1][2] if b.messages else 'no message'}"
+        res = None
     wall = time.perf_counter() - start
-    steps = b.get_int("solver.steps") if pkg.has("solver.steps") else -1
-    b.close()
+    steps = b.get_int("solver.steps") if pkg.has("solver.steps") and failed is None else -1
+    if failed is None:
+        b.close()
+    else:
+        b.f.freeInstance()
     d = b.dostep_times
+    if failed:
+        return {"failed": failed, "n": len(d), "wall": wall, "coupled": coupled}
     return {
         "n": len(d),
         "wall": wall,
@@ -66,9 +78,16 @@ def main():
         runs = []
         for k in range(args.repeats):
             r = once(pkg, h, args.t_end, args.after)
+            if "failed" in r:
+                progress(f"h = {h * 1e6:g} us, run {k + 1}/{args.repeats}: {r['failed']}")
+                runs = [r]
+                break
             runs.append(r)
             progress(f"h = {h * 1e6:g} us, run {k + 1}/{args.repeats}: {r['n']} doSteps in {r['wall']:.3f} s, "
                      f"{100 * r['share']:.1f} % inside fmi2DoStep")
+        if "failed" in runs[0]:
+            rows.append((h, None, runs[0]))
+            continue
         med = {key: statistics.median(r[key] for r in runs)
                for key in ("n", "wall", "rate", "share", "mean", "worst")}
         rows.append((h, med, runs[0]))
@@ -77,6 +96,9 @@ def main():
     print(f"  {'step':>6} {'doSteps':>8} {'doSteps/s':>10} {'wall (s)':>9} {'FMU share':>10} "
           f"{'mean doStep':>12} {'worst doStep':>13} {'interrupted':>12} {'internal steps':>15}")
     for h, m, first in rows:
+        if m is None:
+            print(f"  {h * 1e6:4g} us  FAILED after {first['n']} doSteps: {first['failed']}")
+            continue
         intr = first["interruption"]
         print(f"  {h * 1e6:4g} us {m['n']:8.0f} {m['rate']:10.0f} {m['wall']:9.3f} {100 * m['share']:9.1f} % "
               f"{m['mean'] * 1e6:9.2f} us {m['worst'] * 1e6:10.1f} us "
