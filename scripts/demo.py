@@ -112,6 +112,8 @@ def mechanism(pkg):
     print("  " + scenarios.format_table1(rigid, flex).replace("\n", "\n  "))
     print(f"  max contact speed flexible / rigid = {flex.max_speed / rigid.max_speed:.4f} "
           f"(paper Table 1: {2.59 / 2.97:.4f})")
+    if not scenarios.flexible_arm(pkg):
+        print("  note: the packaged model's contact arm is a rigid body: `flexible` does not change it")
     print("  20 kA prospective short circuit at 400 V, pf 0.25, closing at a voltage zero (10 us steps):")
     print("    " + scenarios.describe_short_circuit(sc, fin))
     for name, _, fig in plots.figures(rigid, flex, sc):

@@ -11,6 +11,8 @@ Times are s, angles rad, lengths m, forces N, torques N.m unless a name says oth
 from __future__ import annotations
 
 import math
+import pathlib
+import tomllib
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -41,6 +43,14 @@ NEEDS_OPENING = OPENING + ("arc.active", "flexible")
 NEEDS_SHORT_CIRCUIT = SHORT_CIRCUIT + ("arc.active", "arc.energy", "arc.duration", "i2t")
 
 FULL_OPEN_BAND = 0.02  # "full opening": the angle first within 2 % of its final value (brief, DESIGN 5.1)
+
+
+def flexible_arm(pkg) -> bool:
+    """Whether the packaged mechanism model (resources/mccb.toml) has the moving contact arm as a flexible
+    body (`arm` among its [[flex_bodies]]); with a rigid arm `flexible` can only change other bodies."""
+    path = pathlib.Path(pkg.unzipdir) / "resources" / "mccb.toml"
+    model = tomllib.loads(path.read_text()) if path.exists() else {}
+    return any(b.get("name") == "arm" for b in model.get("flex_bodies", []))
 
 
 def ii_rms(b) -> float:

@@ -2,9 +2,6 @@
 flexible and the rigid mechanism, two instances (`flexible` true/false), compared on the paper's Table 1
 quantities of the contact point K. Flexibility must not make the opening faster (DESIGN 5.7: the paper
 finds it slower, 2.59 against 2.97 m/s), and it has to come out of the physics."""
-import pathlib
-import tomllib
-
 import numpy as np
 import pytest
 
@@ -12,17 +9,10 @@ from conftest import require
 from flextrip_tools import scenarios
 
 
-def flexible_arm(unzipdir) -> bool:
-    """Whether the packaged mechanism model has the moving contact arm as a flexible body (`arm` among
-    its [[flex_bodies]]); the interim model of the coupling commit has a rigid arm and a flexible bimetal."""
-    model = tomllib.loads((pathlib.Path(unzipdir) / "resources" / "mccb.toml").read_text())
-    return any(b.get("name") == "arm" for b in model.get("flex_bodies", []))
-
-
-def test_flexible_mechanism_is_not_faster_than_the_rigid_one(openings, vrs, unzipdir):
+def test_flexible_mechanism_is_not_faster_than_the_rigid_one(openings, vrs, package):
     require(vrs, "flexible", "flex.tip_deflection")
     rigid, flex = openings("rigid"), openings("flexible")
-    if not flexible_arm(unzipdir):
+    if not scenarios.flexible_arm(package):
         print("\nnote: the packaged model's contact arm is rigid (only the bimetal is flexible)")
     print("\n" + scenarios.format_table1(rigid, flex))
     ratio = flex.max_speed / rigid.max_speed
@@ -36,7 +26,7 @@ def test_flexible_mechanism_is_not_faster_than_the_rigid_one(openings, vrs, unzi
     assert abs(rigid.trip_time - flex.trip_time) <= rigid.h
 
 
-def test_tip_deflection_is_zero_rigid_and_non_zero_flexible(openings, vrs, unzipdir):
+def test_tip_deflection_is_zero_rigid_and_non_zero_flexible(openings, vrs, package):
     require(vrs, "flexible", "flex.tip_deflection")
     rigid, flex = openings("rigid"), openings("flexible")
     dr = np.abs(rigid.y["flex.tip_deflection"])
@@ -45,7 +35,7 @@ def test_tip_deflection_is_zero_rigid_and_non_zero_flexible(openings, vrs, unzip
     print(f"\nflex.tip_deflection: rigid max {dr.max():.3e} m; flexible max {df.max() * 1e6:.3f} um "
           f"(after the release {df[w].max() * 1e6:.3f} um, closed before it {df[~w].max() * 1e6:.3f} um)")
     assert np.all(dr == 0.0)
-    if not flexible_arm(unzipdir):
+    if not scenarios.flexible_arm(package):
         pytest.xfail("the packaged mechanism model has no flexible body `arm` (the interim model of the "
                      "coupling): the contact arm cannot bend")
     # the arm bends under the opening accelerations: a deflection well above round-off (1 nm)
