@@ -27,8 +27,8 @@ def _mark_instants(ax, op, color):
 
 def angle(openings, size):
     fig, ax = plt.subplots(figsize=size)
-    for op, color in zip(openings, ("C0", "C1")):
-        ax.plot(_ms(op.t), np.degrees(op.y["contact.angle"]), color=color, label=op.label)
+    for op, color, style in zip(openings, ("C0", "C1"), ("--", "-")):
+        ax.plot(_ms(op.t), np.degrees(op.y["contact.angle"]), color=color, ls=style, label=op.label)
         _mark_instants(ax, op, color)
     op = openings[0]
     ax.set(xlabel="time (ms)", ylabel="contact angle θ_K (deg)",
@@ -86,8 +86,9 @@ def forces(sc, size):
 
 def velocity(rigid, flexible, size):
     fig, ax = plt.subplots(figsize=size)
-    for op, color in ((rigid, "C1"), (flexible, "C0")):
-        ax.plot(_ms(op.t), op.y["contact.velocity"], color=color, label=f"{op.label}, max {op.max_speed:.2f} m/s")
+    for op, color, style in ((rigid, "C1", "-"), (flexible, "C0", "--")):  # dashed: both show where equal
+        ax.plot(_ms(op.t), op.y["contact.velocity"], color=color, ls=style,
+                label=f"{op.label}, max {op.max_speed:.2f} m/s")
     ax.set(xlabel="time (ms)", ylabel="contact speed v_K (m/s)",
            title="Flexible against rigid mechanism (1.2 Ii trip)")
     ax.grid(alpha=0.3)
