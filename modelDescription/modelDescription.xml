@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FlexTrip" guid="{5fd279ac-a252-10aa-847f-0814647a9204}" description="Trip mechanism of a 160 A moulded-case circuit breaker pole: electro-thermal-magnetic release physics, current in, forces, temperatures, voltage and trip state out" version="0.1.0" generationTool="flextrip 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FlexTrip" guid="{55805710-0025-f443-aa2b-25ff6a6b0e60}" description="Trip mechanism of a 160 A moulded-case circuit breaker pole: electro-thermal-magnetic release physics, current in, forces, temperatures, voltage and trip state out" version="0.1.0" generationTool="flextrip 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FlexTrip" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="A">
@@ -274,10 +274,10 @@
       <Real declaredType="Temperature" unit="K" displayUnit="degC" min="173.15" max="473.15" start="293.15"/>
     </ScalarVariable>
     <ScalarVariable name="latch.release_force" valueReference="1040" description="Bimetal push at which the mechanism releases the latch in quasi-static creep (a property of the mechanism model, used by the thermal calibration)" causality="parameter" variability="fixed">
-      <Real declaredType="Force" unit="N" start="2.5"/>
+      <Real declaredType="Force" unit="N" start="3.19"/>
     </ScalarVariable>
     <ScalarVariable name="latch.release_travel" valueReference="1041" description="Travel of the bimetal tip from first touch of the trip bar to latch release (a property of the mechanism model, used by the thermal calibration)" causality="parameter" variability="fixed">
-      <Real declaredType="Length" unit="m" displayUnit="mm" min="0" max="0.01" start="0.0003"/>
+      <Real declaredType="Length" unit="m" displayUnit="mm" min="0" max="0.01" start="0.00052"/>
     </ScalarVariable>
     <ScalarVariable name="magnet.turns" valueReference="1050" description="Turns of the release winding (1: the busbar passes once)" causality="parameter" variability="fixed">
       <Real min="1" max="100" start="1"/>
@@ -328,7 +328,7 @@
       <Real unit="W/K" min="0" max="1000" start="0.04"/>
     </ScalarVariable>
     <ScalarVariable name="flexible" valueReference="1100" description="Flexible bodies as in the mechanism model (true: the paper's 'considering structure flexibility'); false makes every body rigid except the bimetal" causality="parameter" variability="fixed">
-      <Boolean start="true"/>
+      <Boolean start="false"/>
     </ScalarVariable>
     <ScalarVariable name="flex.modes" valueReference="1101" description="Retained fixed-interface (Craig-Bampton) modes per flexible body" causality="parameter" variability="fixed">
       <Integer start="4"/>

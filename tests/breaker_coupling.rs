@@ -131,3 +131,54 @@ fn state_saved_mid_opening_continues_bit_identically() {
     }
     assert!(a.breaker().mechanism().st.kin.gap > 5e-3);
 }
+
+/// The default (rigid) mechanism under the forced prospective current of a 20 kA, 400 V, pf 0.25 short
+/// circuit closing at a voltage zero (the arc's limiting is the master's business, see the fmpy
+/// scenario): blown open and tripped, the integration does not fail.
+#[test]
+fn default_mechanism_survives_a_forced_20_ka_current() {
+    let m = ModelFile::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/fmu/resources/mccb.toml"
+    ))
+    .unwrap();
+    let mut b = Breaker::new(Params::default(), &m).unwrap();
+    let (u, ip, pf) = (400.0_f64, 20e3_f64, 0.25_f64);
+    let z = u / ip;
+    let (r, x) = (z * pf, z * (1.0 - pf * pf).sqrt());
+    let w = 2.0 * std::f64::consts::PI * 50.0;
+    let phi = x.atan2(r);
+    let tau = x / w / r;
+    let amp = std::f64::consts::SQRT_2 * ip;
+    let i_at = |t: f64| amp * ((w * t - phi).sin() + phi.sin() * (-t / tau).exp());
+    let (mut t, dt) = (0.0, 1e-5);
+    let mut events = Vec::new();
+    while t < 0.02 {
+        b.state.current = i_at(t);
+        b.state.current_derivative = (i_at(t + dt) - i_at(t)) / dt;
+        b.advance(t, t + dt).unwrap();
+        events.extend(b.drain_events());
+        t += dt;
+    }
+    let k = b.mechanism().st.kin;
+    println!(
+        "angle {:.1} deg, tripped at {:.3} ms, cause {:?}",
+        k.angle.to_degrees(),
+        b.state.trip_time * 1e3,
+        b.state.trip_cause
+    );
+    assert!(b.state.tripped && k.gap > 5e-3);
+    // the contacts part before the latch releases: blown open
+    let sep = events
+        .iter()
+        .find_map(|e| match e {
+            Event::ContactSeparated { time, .. } => Some(*time),
+            _ => None,
+        })
+        .unwrap();
+    assert!(
+        sep < b.state.trip_time,
+        "separation {sep}, release {}",
+        b.state.trip_time
+    );
+}
