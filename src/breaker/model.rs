@@ -584,15 +584,7 @@ impl Breaker {
             &mut pieces,
         );
         if let Err(e) = r {
-            // keep the last consistent state: back to t0
-            self.state = saved;
-            self.mech.rollback();
-            self.mech_events = mev;
-            self.pieces = pieces;
-            return Err(AdvanceError::Mechanism {
-                time: t0,
-                reason: e.to_string(),
-            });
+            return Err(self.abandon(saved, mev, pieces, t0, e.to_string()));
         }
         if was_static && self.mech.st.mode != Mode::Static {
             let (time, cause) = match wake {
@@ -664,14 +656,7 @@ impl Breaker {
             };
             let p = self.pole.params.arc.clone();
             if let Err(e) = self.state.arc.advance(&p, &step, &mut aev) {
-                self.state = saved;
-                self.mech.rollback();
-                self.mech_events = mev;
-                self.pieces = pieces;
-                return Err(AdvanceError::Mechanism {
-                    time: t0,
-                    reason: format!("arc: {e:?}"),
-                });
+                return Err(self.abandon(saved, mev, pieces, t0, format!("arc: {e:?}")));
             }
             for ev in aev.iter() {
                 match *ev {
@@ -702,6 +687,23 @@ impl Breaker {
         self.state.current = current_at(t1);
         self.state.current_derivative = 0.0;
         Ok(())
+    }
+
+    /// Gives up an advance: back to the state at `t0` (the breaker's `saved` state, the mechanism's
+    /// checkpoint), the event and piece buffers returned for reuse; the error to report.
+    fn abandon(
+        &mut self,
+        saved: State,
+        mev: Vec<MechEvent>,
+        pieces: Vec<(f64, f64)>,
+        t0: f64,
+        reason: String,
+    ) -> AdvanceError {
+        self.state = saved;
+        self.mech.rollback();
+        self.mech_events = mev;
+        self.pieces = pieces;
+        AdvanceError::Mechanism { time: t0, reason }
     }
 
     /// The thermal release in [`t0`, `t1`], located on the linear bimetal deflection `f0` -> `f1` (m): the
