@@ -255,12 +255,13 @@ impl Loads {
             add_point_force(sys, ix.pole, q, v, d * (pull / dist), f);
         }
         if i2 > 0.0 {
-            // Holm repulsion at K, Eq. (15), along the contact normal
-            let fk = contact_force(sys, ix.contact_k, q, v);
-            if fk > 0.0 {
-                let n = sys.contacts[ix.contact_k].state(&sys.markers, q, v).n;
-                let holm = self.p.contact.holm_force(i, fk);
-                add_point_force(sys, ix.k_marker, q, v, n * holm, f);
+            // Holm repulsion at K, Eq. (15), along the contact normal; carried on through the molten
+            // bridge over the first micrometres of separation (`ContactPair::repulsion`)
+            let st = sys.contacts[ix.contact_k].state(&sys.markers, q, v);
+            if st.gap.value < self.p.contact.bridge_length {
+                let fk = contact_force(sys, ix.contact_k, q, v);
+                let holm = self.p.contact.repulsion(i, fk, st.gap.value);
+                add_point_force(sys, ix.k_marker, q, v, st.n * holm, f);
             }
             // loop force, Eq. (16): resultant on the frame, modal share on a flexible arm
             let d0 = ix.arm_dof;
@@ -1222,14 +1223,16 @@ impl Mechanism {
         self.holm_force(i, fk) + self.lorentz_force(i)
     }
 
-    /// Holm force at current `i` (A) and contact force `fk` (N), N (0 when apart).
+    /// Holm force at current `i` (A) and contact force `fk` (N), N: Eq. (15) while the contacts touch,
+    /// fading through the molten bridge, 0 once they are apart by more than the bridge length.
     #[must_use]
     pub fn holm_force(&self, i: f64, fk: f64) -> f64 {
-        if self.st.kin.closed {
-            self.loads.p.contact.holm_force(i, fk)
-        } else {
+        let separation = if self.st.kin.closed {
             0.0
-        }
+        } else {
+            self.st.kin.gap
+        };
+        self.loads.p.contact.repulsion(i, fk, separation)
     }
 
     /// Loop force referred to K: the loop torque about the pivot over r_K at current `i` (A), N.

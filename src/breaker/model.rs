@@ -448,11 +448,12 @@ impl Breaker {
         }
     }
 
-    /// Holm constriction repulsion now, N, Eq. (15) (0 when apart).
+    /// Holm constriction repulsion now, N, Eq. (15) (through the molten bridge; 0 when apart by more
+    /// than the bridge length).
     #[must_use]
     pub fn holm_force(&self) -> f64 {
         self.mech
-            .holm_force(self.state.current, self.contact_force().max(1e-3))
+            .holm_force(self.state.current, self.contact_force())
     }
 
     /// Loop force now, referred to K (torque about the pivot / r_K), N, Eq. (16).

@@ -111,6 +111,11 @@ impl Default for Params {
                 apparent_area: 6.4e-5,
                 resistivity: 3e-7,
                 holm_factor: 1.0,
+                // One asperity of 10 um radius (S0 >= 3.1e-10 m^2, the a-spot of F_K = 0.13 N).
+                spot_radius_min: 1e-5,
+                // Molten bridges of silver-alloy contacts rupture at gaps of a few to some tens of
+                // micrometres, longer at higher currents (Slade, Electrical Contacts, ch. 10).
+                bridge_length: 1e-5,
             },
             path_resistance: 0.12e-3,
             bimetal_resistance: 0.03e-3,

@@ -7,6 +7,18 @@
 //! F_Holm = mu0 i^2 / (4 pi) ln sqrt(S / S0) and adds the resistance R = rho / (2 a), a = sqrt(S0 / pi)
 //! (Holm, Electric Contacts, 4th ed., 1967, Section 4: one circular a-spot between two half-spaces of the
 //! same resistivity rho).
+//!
+//! Two limits of that law matter once the contacts are driven apart by the current:
+//! - As F_K goes to zero, S0 = F_K / (xi H_B) goes to zero and the repulsion grows without bound
+//!   (logarithmically), with an unbounded negative stiffness dF_Holm/dF_K. A real a-spot does not shrink
+//!   below the last asperity; S0 is floored at the area of a spot of radius `spot_radius_min`.
+//! - The contacts do not part into an open gap at once: the current is carried by a molten metal bridge
+//!   that is drawn out over some micrometres before it ruptures (Slade, Electrical Contacts, 2nd ed.,
+//!   2014, ch. 10). The constriction force acts through the bridge; it fades smoothly (a smoothstep over
+//!   `bridge_length`) from its value at the last touch to zero at rupture. Without that, the Holm force
+//!   jumps from its largest value to zero at separation, and a mechanism whose closing force lies in
+//!   that jump chatters at the contacts with ever shorter bounces (a Zeno sequence no integrator gets
+//!   through), where the physical contacts float on the bridge.
 
 use crate::math::MU0;
 use std::f64::consts::PI;
@@ -24,6 +36,11 @@ pub struct ContactPair {
     pub resistivity: f64,
     /// Calibration factor on the Holm force (DESIGN 5.3), dimensionless, default 1.
     pub holm_factor: f64,
+    /// Smallest a-spot radius, m: the load-bearing area never shrinks below pi a_min^2 (one asperity).
+    pub spot_radius_min: f64,
+    /// Length over which the molten bridge is drawn out before it ruptures, m: the constriction force
+    /// fades to zero over this separation.
+    pub bridge_length: f64,
 }
 
 impl ContactPair {
@@ -41,14 +58,42 @@ impl ContactPair {
         i * i * self.holm_coefficient(f_k)
     }
 
-    /// F_Holm / i^2, N/A^2: the Holm force per squared ampere at contact force `f_k` (N).
+    /// F_Holm / i^2, N/A^2: the Holm force per squared ampere at contact force `f_k` (N), Eq. (15)
+    /// as written (no floor on the a-spot).
     #[must_use]
     pub fn holm_coefficient(&self, f_k: f64) -> f64 {
-        let s0 = self.effective_area(f_k);
+        self.coefficient_of_area(self.effective_area(f_k))
+    }
+
+    fn coefficient_of_area(&self, s0: f64) -> f64 {
         if s0 <= 0.0 || s0 >= self.apparent_area {
             return 0.0;
         }
         self.holm_factor * MU0 / (4.0 * PI) * (self.apparent_area / s0).sqrt().ln()
+    }
+
+    /// Smallest load-bearing area, m^2: pi `spot_radius_min`^2.
+    #[must_use]
+    pub fn spot_area_min(&self) -> f64 {
+        PI * self.spot_radius_min * self.spot_radius_min
+    }
+
+    /// Constriction repulsion of the contact pair, N, for the current `i` (A), the contact force `f_k`
+    /// (N) and the separation of the contact surfaces `separation` (m, 0 or negative while they touch):
+    /// Eq. (15) with the a-spot floored at `spot_radius_min`, carried on through the molten bridge and
+    /// faded to zero at `bridge_length` (see the module documentation). Continuous in the separation.
+    #[must_use]
+    pub fn repulsion(&self, i: f64, f_k: f64, separation: f64) -> f64 {
+        let fade = if separation <= 0.0 {
+            1.0
+        } else if separation >= self.bridge_length {
+            return 0.0;
+        } else {
+            let s = separation / self.bridge_length;
+            1.0 - s * s * (3.0 - 2.0 * s)
+        };
+        let s0 = self.effective_area(if separation > 0.0 { 0.0 } else { f_k });
+        i * i * fade * self.coefficient_of_area(s0.max(self.spot_area_min()))
     }
 
     /// Holm constriction resistance R = rho / (2 a) of the closed contacts, Ohm, with the a-spot radius
@@ -74,6 +119,8 @@ mod tests {
             apparent_area: 6.4e-5,
             resistivity: 3e-7,
             holm_factor: 1.0,
+            spot_radius_min: 1e-5,
+            bridge_length: 1e-5,
         }
     }
 
@@ -109,5 +156,27 @@ mod tests {
         let r4 = c.constriction_resistance(4.0 * 19.0);
         assert!((r / r4 - 2.0).abs() < 1e-12);
         assert!(c.constriction_resistance(0.0).is_infinite());
+    }
+
+    #[test]
+    fn repulsion_is_eq_15_while_touching_and_continuous_through_the_bridge() {
+        let c = paper();
+        let i = 5e3;
+        // a force well above the floor: Eq. (15) as written
+        assert_eq!(c.repulsion(i, 19.0, -1e-6), c.holm_force(i, 19.0));
+        // the floor: spot radius 10 um, S0 = 3.14e-10 m^2, i.e. F_K = 0.13 N
+        let floor = c.holm_force(i, c.spot_area_min() * c.xi * c.hardness);
+        assert!((c.repulsion(i, 1e-6, 0.0) - floor).abs() < 1e-9 * floor);
+        assert!(c.repulsion(i, 1e-6, 0.0) < c.holm_force(i, 1e-6));
+        // continuous at the touch and at rupture, monotone in between
+        let mut last = c.repulsion(i, 0.0, 0.0);
+        assert!((c.repulsion(i, 0.0, 1e-12) - last).abs() < 1e-6 * last);
+        for k in 1..=100 {
+            let f = c.repulsion(i, 0.0, c.bridge_length * k as f64 / 100.0);
+            assert!(f <= last, "fades monotonically");
+            last = f;
+        }
+        assert!(last.abs() < 1e-12);
+        assert_eq!(c.repulsion(i, 0.0, 2.0 * c.bridge_length), 0.0);
     }
 }
