@@ -113,7 +113,8 @@ fn trip(opts: &BuildOptions) -> Trip {
     let c_k = sys.contact_index("contact_K").unwrap();
     let c_latch = sys.contact_index("latch_face").unwrap();
     let c_bar = sys.contact_index("bar_latch").unwrap();
-    let open_stop = sys.constraint_index("open_stop").unwrap();
+    // the open stop is a compliant contact (the moulded rib with its damping pad)
+    let open_stop = sys.contact_index("open_stop").unwrap();
     let k_mark = sys.marker_index("arm/K").unwrap();
     let bim_mark = sys.marker_index("trip_bar/bimetal").unwrap();
     let mut integ = Integrator::new(&mut sys, model.settings.clone()).unwrap();
@@ -173,9 +174,7 @@ fn trip(opts: &BuildOptions) -> Trip {
                             out.reclosed = true;
                         }
                     }
-                    EventSource::Stop(s)
-                        if sys.stops[s].constraint == open_stop && t_open.is_none() =>
-                    {
+                    EventSource::ContactGap(c) if c == open_stop && t_open.is_none() => {
                         t_open = Some(t);
                         out.angle = th;
                         if let Some(ts) = t_sep {
