@@ -59,10 +59,13 @@ pub const BLOW_OPEN_WAKE: f64 = 0.5;
 const STATIC_TOL: f64 = 1e-7;
 /// Newton iterations allowed for a static equilibrium.
 const STATIC_ITER: usize = 60;
-/// Time after the latch release after which an opened mechanism (the arm has reached its open stop)
-/// is held open even if parts still move (rebounds, the bimetal still pushing the loose trip bar), s:
-/// the opening takes 3-8 ms (DESIGN 5.1), nothing the outputs show changes afterwards.
+/// Time after the latch release after which an opened mechanism is held open even if parts still
+/// move (the bimetal still pushing the loose trip bar), s, provided the arm lies on its open stop and
+/// K moves slower than [`HOLD_SPEED`]: the opening takes 3-8 ms (DESIGN 5.1), nothing the outputs
+/// show changes afterwards.
 const HOLD_AFTER: f64 = 30e-3;
+/// Speed of K below which an arm on its open stop counts as resting there, m/s.
+const HOLD_SPEED: f64 = 1e-3;
 /// Largest internal step of the mechanism integrator, s: slow phases (the bimetal pushing the trip bar
 /// and latch over seconds) take steps this long; the error control shortens them for the fast ones.
 const MAX_STEP: f64 = 1e-4;
@@ -143,7 +146,10 @@ struct Parts {
     bimetal_dof: usize,
     bimetal_modes: usize,
     bimetal_bar: usize,
+    /// The open stop of the arm as a rigid stop (its constraint row) ...
     open_stop: Option<usize>,
+    /// ... or as a compliant contact (its contact index).
+    open_pad: Option<usize>,
 }
 
 /// Modal forces of the Lorentz load on a flexible arm per unit i^2, tabulated over theta_K (linear
@@ -552,6 +558,7 @@ impl Mechanism {
             bimetal_modes: modes(bimetal),
             bimetal_bar: contact("bimetal_bar")?,
             open_stop: sys.constraint_index("open_stop"),
+            open_pad: sys.contact_index("open_stop"),
         };
         let pivot = sys.markers[marker("ground/R")?].point;
         let cond = need(model.conductor.as_ref(), "a `[conductor]` table")?;
@@ -912,6 +919,36 @@ impl Mechanism {
             .collect()
     }
 
+    /// Frame angle of every body now, rad, by name (a diagnostic).
+    #[must_use]
+    pub fn body_angles(&self) -> Vec<(String, f64)> {
+        let q = match self.st.mode {
+            Mode::Dynamic => &self.integ.state().q,
+            _ => &self.st.q_held,
+        };
+        self.sys
+            .bodies
+            .iter()
+            .enumerate()
+            .map(|(k, b)| (b.name.clone(), q[self.sys.body_dof(k) + 2]))
+            .collect()
+    }
+
+    /// Mechanical energy of the moving mechanism (kinetic, springs, gravity, strain; contacts and the
+    /// breaker's loads excluded), J: a diagnostic of the integration.
+    #[must_use]
+    pub fn mechanical_energy(&self) -> f64 {
+        match self.st.mode {
+            Mode::Dynamic => {
+                let s = self.integ.state();
+                self.sys.mechanical_energy(&s.q, &s.v)
+            }
+            _ => self
+                .sys
+                .mechanical_energy(&self.st.q_held, &vec![0.0; self.st.q_held.len()]),
+        }
+    }
+
     /// Integrator statistics including earlier integrators: steps, rejected steps, Newton iterations.
     #[must_use]
     pub fn stats(&self) -> [u64; 3] {
@@ -1163,6 +1200,12 @@ impl Mechanism {
                 self.st.at_open_stop = true;
                 events.push(MechEvent::OpenStop(t, self.st.kin.velocity));
             }
+            // the first gap event of the pad is the arrival: the arm comes from the free side
+            EventSource::ContactGap(c) if Some(c) == self.ix.open_pad && !self.st.at_open_stop => {
+                // the speed before the impact: the kinematics are still those of the last piece
+                self.st.at_open_stop = true;
+                events.push(MechEvent::OpenStop(t, self.st.kin.velocity));
+            }
             _ => {}
         }
     }
@@ -1170,7 +1213,12 @@ impl Mechanism {
     /// Holds the mechanism once it has been at rest for [`REST_TIME`]: Rest after a trip, Static when
     /// it is latched and closed again and the current-driven loads are small.
     fn check_rest(&mut self, t: f64, i: f64, events: &mut Vec<MechEvent>) {
-        if self.st.released && self.st.at_open_stop && t - self.st.release_time > HOLD_AFTER {
+        if self.st.released
+            && self.st.at_open_stop
+            && t - self.st.release_time > HOLD_AFTER
+            && self.on_open_stop()
+            && self.st.kin.velocity < HOLD_SPEED
+        {
             self.hold(Mode::Rest);
             self.update_kinematics();
             events.push(MechEvent::AtRest(t));
@@ -1203,6 +1251,16 @@ impl Mechanism {
             self.hold(Mode::Static);
             self.update_kinematics();
         }
+    }
+
+    /// Whether the arm lies on its open stop now (the compliant stop carries force, or the rigid stop
+    /// is active).
+    fn on_open_stop(&self) -> bool {
+        let s = self.integ.state();
+        if let Some(c) = self.ix.open_pad {
+            return contact_force(&self.sys, c, &s.q, &s.v) > 0.0;
+        }
+        self.ix.open_stop.is_some_and(|k| s.topology.active[k])
     }
 
     /// Whether the current-driven loads are below the Static thresholds at current `i` (A).
