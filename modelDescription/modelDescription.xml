@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FlexTrip" guid="{55805710-0025-f443-aa2b-25ff6a6b0e60}" description="Trip mechanism of a 160 A moulded-case circuit breaker pole: electro-thermal-magnetic release physics, current in, forces, temperatures, voltage and trip state out" version="0.1.0" generationTool="flextrip 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FlexTrip" guid="{1d915f9a-3404-0287-e415-5b95a4260469}" description="Trip mechanism of a 160 A moulded-case circuit breaker pole: electro-thermal-magnetic release physics, current in, forces, temperatures, voltage and trip state out" version="0.1.0" generationTool="flextrip 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FlexTrip" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="A">
@@ -328,7 +328,7 @@
       <Real unit="W/K" min="0" max="1000" start="0.04"/>
     </ScalarVariable>
     <ScalarVariable name="flexible" valueReference="1100" description="Flexible bodies as in the mechanism model (true: the paper's 'considering structure flexibility'); false makes every body rigid except the bimetal" causality="parameter" variability="fixed">
-      <Boolean start="false"/>
+      <Boolean start="true"/>
     </ScalarVariable>
     <ScalarVariable name="flex.modes" valueReference="1101" description="Retained fixed-interface (Craig-Bampton) modes per flexible body" causality="parameter" variability="fixed">
       <Integer start="4"/>

@@ -131,11 +131,8 @@ impl Default for Params {
             // the default mechanism's (tests/breaker_release.rs measures both on fmu/resources/mccb.toml)
             latch_release_force: 3.19,
             latch_release_travel: 0.52e-3,
-            // DESIGN 4.3 asks for true. In this version the flexible mechanism fails inside the
-            // integrator when the electrodynamic force blows the flexible arm onto its blow-open stop
-            // (a 20 kA short circuit: step size below h_min at 2.06 ms), so the default is the rigid
-            // mechanism and flexibility is switched on explicitly (the 1.2 Ii trip runs either way).
-            flexible: false,
+            // DESIGN 4.3: the paper's "considering structure flexibility" is the default.
+            flexible: true,
             flex_modes: 4,
             solver_rtol: 1e-6,
             solver_rho_inf: 0.8,
