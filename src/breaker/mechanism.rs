@@ -1097,7 +1097,20 @@ impl Mechanism {
                     // grown since the last solve), so that the dynamics start at rest
                     let saved = (self.st.q_held.clone(), self.st.topo_held.clone());
                     if self.settle(ts, &drive_at(ts)).is_err() {
-                        (self.st.q_held, self.st.topo_held) = saved;
+                        // at a load threshold (the armature pull at its preload) the static solve can
+                        // fail; then at least the bimetal's thermal bending, which the held state
+                        // lacks while the tip is free: the equilibrium without the current's loads
+                        // (otherwise the dynamics start with the curvature on a straight strip, which
+                        // then rings at its first mode for the whole opening)
+                        (self.st.q_held, self.st.topo_held) = saved.clone();
+                        let quiet = Drive {
+                            i0: 0.0,
+                            di: 0.0,
+                            ..drive_at(ts)
+                        };
+                        if self.settle(ts, &quiet).is_err() {
+                            (self.st.q_held, self.st.topo_held) = saved;
+                        }
                     }
                     self.wake(ts, &drive_at(ts))?;
                     t = ts;

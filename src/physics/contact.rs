@@ -97,10 +97,14 @@ impl ContactPair {
     }
 
     /// Holm constriction resistance R = rho / (2 a) of the closed contacts, Ohm, with the a-spot radius
-    /// a = sqrt(S0 / pi) at contact force `f_k` (N). Infinite when the contact carries no force.
+    /// a = sqrt(S0 / pi) at contact force `f_k` (N), floored at `spot_radius_min` like the repulsion
+    /// (the resistance of touching contacts stays finite as F_K goes to zero).
     #[must_use]
     pub fn constriction_resistance(&self, f_k: f64) -> f64 {
-        let s0 = self.effective_area(f_k).min(self.apparent_area);
+        let s0 = self
+            .effective_area(f_k)
+            .max(self.spot_area_min())
+            .min(self.apparent_area);
         if s0 <= 0.0 {
             return f64::INFINITY;
         }
@@ -155,7 +159,9 @@ mod tests {
         // R ~ F^-1/2
         let r4 = c.constriction_resistance(4.0 * 19.0);
         assert!((r / r4 - 2.0).abs() < 1e-12);
-        assert!(c.constriction_resistance(0.0).is_infinite());
+        // no force: one asperity of spot_radius_min
+        let floor = 3e-7 / (2.0 * c.spot_radius_min);
+        assert!((c.constriction_resistance(0.0) - floor).abs() < 1e-12 * floor);
     }
 
     #[test]
