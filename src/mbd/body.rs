@@ -5,7 +5,7 @@
 //! elastic translation; its axis turns with the node's slope Phi_r q) — the body-point kinematics
 //! behind the constraint equations Psi of Eq. (6).
 
-use crate::math::{Vec2, perp, rot};
+use crate::math::{Mat2, Vec2, perp, rot};
 use std::sync::Arc;
 
 /// A rigid body: mass and centroidal inertia. Its coordinates are q[3k..3k+3] = (x, y, theta).
@@ -71,6 +71,9 @@ pub struct MarkerState {
     pub theta: f64,
     /// Frame angular velocity theta_dot, rad/s.
     pub theta_dot: f64,
+    /// Frame rotation A(theta) (evaluated once here so that the pair functions and the modal
+    /// columns do not evaluate sin and cos again; the identity on the ground).
+    pub rot: Mat2,
     /// Acceleration missed by the frozen-rigid view: w (omega^2 - theta_dot^2) + 2 theta_dot S A
     /// Phi_t q_dot, m/s^2 (zero on rigid bodies and the ground).
     pub bias: Vec2,
@@ -100,7 +103,7 @@ impl Marker {
         let Some(f) = &self.flex else {
             return [0.0; 3];
         };
-        let t = rot(s.theta) * Vec2::new(f.translation[0][j], f.translation[1][j]);
+        let t = s.rot * Vec2::new(f.translation[0][j], f.translation[1][j]);
         let r = f.rotation[j];
         let c = t - perp(s.w) * r;
         [c.x, c.y, r]
@@ -118,6 +121,7 @@ impl Marker {
                 omega: 0.0,
                 theta: 0.0,
                 theta_dot: 0.0,
+                rot: Mat2::identity(),
                 bias: Vec2::zeros(),
             };
         }
@@ -136,6 +140,7 @@ impl Marker {
                     omega: theta_dot,
                     theta,
                     theta_dot,
+                    rot: a,
                     bias: Vec2::zeros(),
                 }
             }
@@ -155,6 +160,7 @@ impl Marker {
                     omega,
                     theta,
                     theta_dot,
+                    rot: a,
                     bias: w * (omega * omega - theta_dot * theta_dot)
                         + perp(udot) * (2.0 * theta_dot),
                 }

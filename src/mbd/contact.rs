@@ -6,11 +6,10 @@
 //! F_t = -mu F_n tanh(v_t / v_reg). Rigid stops with Newton's impact law are constraint rows
 //! ([`super::joint::ConstraintKind::Stop`]) switched by events; their data live here too.
 
-use super::body::Marker;
+use super::body::{Marker, MarkerState};
 use super::pair::{self, Local, PairMap};
 use crate::math::{Vec2, cross, perp};
 use serde::{Deserialize, Serialize};
-use std::f64::consts::FRAC_PI_2;
 
 /// Shape of the surface carried by marker i.
 #[derive(Clone, Debug, PartialEq)]
@@ -102,11 +101,20 @@ impl Contact {
     pub fn state(&self, markers: &[Marker], q: &[f64], v: &[f64]) -> ContactState {
         let si = markers[self.mi].eval(q, v);
         let sj = markers[self.mj].eval(q, v);
+        self.state_of(&si, &sj)
+    }
+
+    /// [`Contact::state`] with markers i and j already evaluated (`si`, `sj`).
+    #[must_use]
+    pub fn state_of(&self, si: &MarkerState, sj: &MarkerState) -> ContactState {
+        let (si, sj) = (*si, *sj);
         let d = sj.r - si.r;
         match self.surface {
             Surface::Line => {
-                let u = Vec2::new(si.phi.cos(), si.phi.sin());
-                let gap = pair::body_axis_projection(&si, &sj, FRAC_PI_2, self.point_radius);
+                let (sn, cs) = si.phi.sin_cos();
+                let u = Vec2::new(cs, sn);
+                // the normal n = A(pi/2) u
+                let gap = pair::projection_on_axis(&si, &sj, perp(u), self.point_radius);
                 ContactState {
                     gap,
                     s: u.dot(&d),
@@ -168,12 +176,13 @@ impl Contact {
     /// approach speed `impact_speed` (m/s) of [`super::Topology::impact_speed`].
     #[must_use]
     pub fn force_at(&self, markers: &[Marker], q: &[f64], v: &[f64], impact_speed: f64) -> f64 {
-        let cs = self.state(markers, q, v);
+        let pm = PairMap::at(&markers[self.mi], &markers[self.mj], q, v);
+        let (si, sj) = pm.states();
+        let cs = self.state_of(si, sj);
         let w = self.face_factor(cs.s);
         if cs.gap.value >= 0.0 || w == 0.0 {
             return 0.0;
         }
-        let pm = PairMap::at(&markers[self.mi], &markers[self.mj], q, v);
         let delta_dot = -cs.gap.rate(&pm.velocity());
         w * self.normal_force(-cs.gap.value, delta_dot, impact_speed).0
     }
@@ -211,14 +220,14 @@ impl Contact {
         f: &mut [f64],
         jac: Option<(usize, &mut [f64], &mut [f64])>,
     ) {
-        let cs = self.state(markers, q, v);
+        let (a, b) = (&markers[self.mi], &markers[self.mj]);
+        let si = a.eval(q, v);
+        let sj = b.eval(q, v);
+        let cs = self.state_of(&si, &sj);
         let w = self.face_factor(cs.s);
         if cs.gap.value >= 0.0 || w == 0.0 {
             return;
         }
-        let (a, b) = (&markers[self.mi], &markers[self.mj]);
-        let si = a.eval(q, v);
-        let sj = b.eval(q, v);
         let pm = PairMap::new(a, si, b, sj);
         let vl = pm.velocity();
         let delta = -cs.gap.value;

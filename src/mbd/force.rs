@@ -183,7 +183,7 @@ impl ForceElement {
                 let s = m.eval(q, v);
                 let mag = profile.eval(t).0;
                 let fw = if *body_frame {
-                    crate::math::rot(q[k0 + 2]) * direction * mag
+                    s.rot * direction * mag
                 } else {
                     direction * mag
                 };
@@ -198,7 +198,7 @@ impl ForceElement {
                     }
                     // on a flexible marker: Q_theta = cross(A u(q), f), Q_qj = (A Phi_t,j) . f
                     if let Some(fl) = &m.flex {
-                        let a = crate::math::rot(s.theta);
+                        let a = s.rot;
                         for j in 0..fl.rotation.len() {
                             let aphi = a * Vec2::new(fl.translation[0][j], fl.translation[1][j]);
                             let col = k0 + 3 + j;

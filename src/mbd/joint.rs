@@ -2,7 +2,7 @@
 //! drivers Psi = coordinate - f(t), and the resting rows of stops. Each element contributes rows that are
 //! switched on and off as a whole (the variable-topology split Psi = (Psi_in, Psi_va) of Eq. (7)).
 
-use super::body::Marker;
+use super::body::{Marker, MarkerState};
 use super::pair::{self, Local};
 use super::profile::Profile;
 use crate::math::Vec2;
@@ -80,6 +80,12 @@ impl Constraint {
     pub fn eval(&self, markers: &[Marker], t: f64, q: &[f64], v: &[f64], out: &mut [Row]) {
         let si = markers[self.mi].eval(q, v);
         let sj = markers[self.mj].eval(q, v);
+        self.eval_states(&si, &sj, t, out);
+    }
+
+    /// [`Constraint::eval`] with markers i and j already evaluated (`si`, `sj`).
+    pub fn eval_states(&self, si: &MarkerState, sj: &MarkerState, t: f64, out: &mut [Row]) {
+        let (si, sj) = (*si, *sj);
         let d = sj.r - si.r;
         let ex = Vec2::new(1.0, 0.0);
         let ey = Vec2::new(0.0, 1.0);

@@ -70,7 +70,15 @@ pub fn of_separation(
 /// marker i (beta = 0: its x axis, beta = pi/2: its normal), turning with body i.
 #[must_use]
 pub fn body_axis_projection(si: &MarkerState, sj: &MarkerState, beta: f64, offset: f64) -> Local {
-    let a = Vec2::new((si.phi + beta).cos(), (si.phi + beta).sin());
+    let (s, c) = (si.phi + beta).sin_cos();
+    projection_on_axis(si, sj, Vec2::new(c, s), offset)
+}
+
+#[allow(clippy::needless_range_loop)] // k indexes the gradient, the Hessian and the Jacobian
+/// [`body_axis_projection`] for the unit axis `a` = (cos(phi_i + beta), sin(phi_i + beta)) already
+/// evaluated.
+#[must_use]
+pub fn projection_on_axis(si: &MarkerState, sj: &MarkerState, a: Vec2, offset: f64) -> Local {
     let ap = perp(a);
     let d = sj.r - si.r;
     let j = jd(si, sj);
@@ -169,6 +177,12 @@ impl<'a> PairMap<'a> {
         Self::new(mi, mi.eval(q, v), mj, mj.eval(q, v))
     }
 
+    /// The evaluated markers i and j.
+    #[must_use]
+    pub fn states(&self) -> (&MarkerState, &MarkerState) {
+        (&self.s[0], &self.s[1])
+    }
+
     /// Global columns of side `k` (0 = i, 1 = j): (global index, local components).
     fn columns(&self, k: usize) -> impl Iterator<Item = (usize, [f64; 3])> + '_ {
         let m = self.m[k];
@@ -263,7 +277,7 @@ impl<'a> PairMap<'a> {
             let cw = gr.dot(&st.w);
             let d = mk.first_dof;
             let nm = f.rotation.len();
-            let rot = crate::math::rot(st.theta);
+            let rot = st.rot;
             let cross = |i: usize| {
                 gr.dot(&perp(
                     rot * Vec2::new(f.translation[0][i], f.translation[1][i]),
@@ -326,7 +340,7 @@ impl<'a> PairMap<'a> {
             let cw = s * gr.dot(&st.w);
             let d = mk.first_dof;
             let nm = f.rotation.len();
-            let a = crate::math::rot(st.theta);
+            let a = st.rot;
             let th = d + 2;
             for i in 0..nm {
                 let ri = f.rotation[i];

@@ -763,8 +763,9 @@ impl MbsProblem for System {
             let r0 = self.row_start[k];
             let nr = c.rows();
             let on = topo.active[k];
-            c.eval(&self.markers, t, q, v, &mut rows[..nr]);
             let pm = PairMap::at(&self.markers[c.mi], &self.markers[c.mj], q, v);
+            let (si, sj) = pm.states();
+            c.eval_states(si, sj, t, &mut rows[..nr]);
             let vl = pm.velocity();
             for (kr, row) in rows[..nr].iter().enumerate() {
                 let r = r0 + kr;
