@@ -312,22 +312,24 @@ impl<'a> PairMap<'a> {
     /// turns the offset with the slope, the body does not) and g_r . S A Phi_t,j in the
     /// (theta, q_j) entries (d2 r / d theta d q_j). Exact for rigid and flexible markers.
     pub fn scatter_hess(&self, h: &[[f64; 6]; 6], g: &[f64; 6], s: f64, n: usize, m: &mut [f64]) {
-        for ka in 0..2 {
-            for (r, cr) in self.columns(ka) {
-                for kb in 0..2 {
-                    for (c, cc) in self.columns(kb) {
-                        let mut x = 0.0;
-                        for (p, crp) in cr.iter().enumerate() {
-                            if *crp == 0.0 {
-                                continue;
-                            }
-                            let row = &h[3 * ka + p];
-                            x += crp
-                                * (row[3 * kb] * cc[0]
-                                    + row[3 * kb + 1] * cc[1]
-                                    + row[3 * kb + 2] * cc[2]);
-                        }
-                        m[r * n + c] += s * x;
+        // column by column: H T e_c (six local rows) first, then its image T^T H T e_c; a column
+        // that H annihilates (the translations of most pair functions) costs nothing more
+        for kb in 0..2 {
+            for (c, cc) in self.columns(kb) {
+                let mut hc = [0.0; 6];
+                for (x, row) in hc.iter_mut().zip(h) {
+                    *x = row[3 * kb] * cc[0] + row[3 * kb + 1] * cc[1] + row[3 * kb + 2] * cc[2];
+                }
+                if hc.iter().all(|x| *x == 0.0) {
+                    continue;
+                }
+                for ka in 0..2 {
+                    let hk = &hc[3 * ka..3 * ka + 3];
+                    if hk.iter().all(|x| *x == 0.0) {
+                        continue;
+                    }
+                    for (r, cr) in self.columns(ka) {
+                        m[r * n + c] += s * (cr[0] * hk[0] + cr[1] * hk[1] + cr[2] * hk[2]);
                     }
                 }
             }
