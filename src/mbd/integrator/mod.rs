@@ -277,13 +277,16 @@ impl Integrator {
                 return Ok(Stop::Reached { t });
             }
             let proposal = self.state.h.clamp(self.settings.h_min, self.settings.h_max);
-            // land when within round-off of the end time (no sliver steps)
-            let (h, landing) = if proposal >= remaining * (1.0 - 1e-9) {
+            // the rest of the interval in k equal steps of at most the proposal: a communication
+            // interval is then covered by steps of one size, and the same size again in the next
+            // one while the proposal holds, so that the Newton matrix and its convergence rate stay
+            // valid from step to step (a matrix built for another step size converges slowly on the
+            // stiff contact and modal rows); land when within round-off of the end time
+            let k = (remaining / proposal * (1.0 - 1e-9)).ceil().max(1.0);
+            let (h, landing) = if k <= 1.0 {
                 (remaining, true)
-            } else if proposal > 0.5 * remaining {
-                (0.5 * remaining, false)
             } else {
-                (proposal, false)
+                (remaining / k, false)
             };
             self.save_base();
             let outcome = self.attempt(p, h);
