@@ -70,7 +70,15 @@ pub fn of_separation(
 /// marker i (beta = 0: its x axis, beta = pi/2: its normal), turning with body i.
 #[must_use]
 pub fn body_axis_projection(si: &MarkerState, sj: &MarkerState, beta: f64, offset: f64) -> Local {
-    let a = Vec2::new((si.phi + beta).cos(), (si.phi + beta).sin());
+    let (s, c) = (si.phi + beta).sin_cos();
+    projection_on_axis(si, sj, Vec2::new(c, s), offset)
+}
+
+#[allow(clippy::needless_range_loop)] // k indexes the gradient, the Hessian and the Jacobian
+/// [`body_axis_projection`] for the unit axis `a` = (cos(phi_i + beta), sin(phi_i + beta)) already
+/// evaluated.
+#[must_use]
+pub fn projection_on_axis(si: &MarkerState, sj: &MarkerState, a: Vec2, offset: f64) -> Local {
     let ap = perp(a);
     let d = sj.r - si.r;
     let j = jd(si, sj);
@@ -169,6 +177,12 @@ impl<'a> PairMap<'a> {
         Self::new(mi, mi.eval(q, v), mj, mj.eval(q, v))
     }
 
+    /// The evaluated markers i and j.
+    #[must_use]
+    pub fn states(&self) -> (&MarkerState, &MarkerState) {
+        (&self.s[0], &self.s[1])
+    }
+
     /// Global columns of side `k` (0 = i, 1 = j): (global index, local components).
     fn columns(&self, k: usize) -> impl Iterator<Item = (usize, [f64; 3])> + '_ {
         let m = self.m[k];
@@ -263,7 +277,7 @@ impl<'a> PairMap<'a> {
             let cw = gr.dot(&st.w);
             let d = mk.first_dof;
             let nm = f.rotation.len();
-            let rot = crate::math::rot(st.theta);
+            let rot = st.rot;
             let cross = |i: usize| {
                 gr.dot(&perp(
                     rot * Vec2::new(f.translation[0][i], f.translation[1][i]),
@@ -298,22 +312,24 @@ impl<'a> PairMap<'a> {
     /// turns the offset with the slope, the body does not) and g_r . S A Phi_t,j in the
     /// (theta, q_j) entries (d2 r / d theta d q_j). Exact for rigid and flexible markers.
     pub fn scatter_hess(&self, h: &[[f64; 6]; 6], g: &[f64; 6], s: f64, n: usize, m: &mut [f64]) {
-        for ka in 0..2 {
-            for (r, cr) in self.columns(ka) {
-                for kb in 0..2 {
-                    for (c, cc) in self.columns(kb) {
-                        let mut x = 0.0;
-                        for (p, crp) in cr.iter().enumerate() {
-                            if *crp == 0.0 {
-                                continue;
-                            }
-                            let row = &h[3 * ka + p];
-                            x += crp
-                                * (row[3 * kb] * cc[0]
-                                    + row[3 * kb + 1] * cc[1]
-                                    + row[3 * kb + 2] * cc[2]);
-                        }
-                        m[r * n + c] += s * x;
+        // column by column: H T e_c (six local rows) first, then its image T^T H T e_c; a column
+        // that H annihilates (the translations of most pair functions) costs nothing more
+        for kb in 0..2 {
+            for (c, cc) in self.columns(kb) {
+                let mut hc = [0.0; 6];
+                for (x, row) in hc.iter_mut().zip(h) {
+                    *x = row[3 * kb] * cc[0] + row[3 * kb + 1] * cc[1] + row[3 * kb + 2] * cc[2];
+                }
+                if hc.iter().all(|x| *x == 0.0) {
+                    continue;
+                }
+                for ka in 0..2 {
+                    let hk = &hc[3 * ka..3 * ka + 3];
+                    if hk.iter().all(|x| *x == 0.0) {
+                        continue;
+                    }
+                    for (r, cr) in self.columns(ka) {
+                        m[r * n + c] += s * (cr[0] * hk[0] + cr[1] * hk[1] + cr[2] * hk[2]);
                     }
                 }
             }
@@ -326,7 +342,7 @@ impl<'a> PairMap<'a> {
             let cw = s * gr.dot(&st.w);
             let d = mk.first_dof;
             let nm = f.rotation.len();
-            let a = crate::math::rot(st.theta);
+            let a = st.rot;
             let th = d + 2;
             for i in 0..nm {
                 let ri = f.rotation[i];
