@@ -118,8 +118,9 @@ fn hotter_ambient_trips_sooner() {
 }
 
 /// The thermal calibration places the dial with two properties of the mechanism (the bimetal's push at
-/// the latch release in quasi-static creep and the tip travel from first touch to release): measured
-/// here on the model, they must agree with the parameters.
+/// the latch release in quasi-static creep and the tip travel from first touch to release), which the
+/// breaker measures on its mechanism as the limit point of the creep path: the last held state of a
+/// 2 Ir run before the release must agree with them.
 #[test]
 fn thermal_calibration_values_match_the_mechanism() {
     use flextrip::breaker::mechanism::Mode;

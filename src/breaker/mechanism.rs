@@ -17,10 +17,14 @@
 //! - **Static**: latched and closed, the configuration is a static equilibrium of the loads. While the
 //!   bimetal's free tip has not reached the trip bar, and the armature pull and the electrodynamic force
 //!   stay below the loads that would move anything (the armature preload; half the contact force), that
-//!   equilibrium does not change and nothing is computed. Once the bimetal pushes, the equilibrium is
-//!   re-solved at every communication point (quasi-static creep of bimetal, trip bar and latch: their
-//!   inertia is negligible against the thermal time scale of seconds); when no latched equilibrium is
-//!   left, the latch is released and the mechanism switches to dynamics from the last equilibrium.
+//!   equilibrium does not change and nothing is computed. Once the bimetal pushes, the mechanism
+//!   follows its path of latched static equilibria by continuation in the bimetal curvature
+//!   ([`Mechanism::creep`]; quasi-static creep of bimetal, trip bar and latch: their inertia is
+//!   negligible against the thermal time scale of seconds), with the latch-face Coulomb friction at
+//!   impending slip. The path ends where T reaches the rounded edge of the latch face (located by
+//!   bisection in the curvature; [`LimitReason::EdgeReached`] says why the path is not followed into
+//!   the contact law's edge ramp): the latch lets the cradle go there, and the mechanism switches to
+//!   dynamics from the last equilibrium.
 //! - **Dynamic**: the generalized-alpha integration of the multibody engine, with events for contact
 //!   separation, latch release and the open stop.
 //! - **Rest**: after a trip, once the mechanism has come to rest, its configuration is held.
@@ -59,6 +63,17 @@ pub const BLOW_OPEN_WAKE: f64 = 0.5;
 const STATIC_TOL: f64 = 1e-7;
 /// Newton iterations allowed for a static equilibrium.
 const STATIC_ITER: usize = 60;
+/// Free-deflection tolerance of the limit point of the creep path, m (a push of 2e-5 N on the
+/// 22 kN/m bimetal tip).
+const CREEP_TOL: f64 = 1e-9;
+/// Largest slide of T on the latch face in one accepted increment of the creep path, m: a larger one
+/// is a jump to another branch, not a neighbour.
+const CREEP_MAX_SLIDE: f64 = 2e-5;
+/// Largest change of the bimetal push in one accepted increment of the creep path, N.
+const CREEP_MAX_PUSH: f64 = 0.2;
+/// Free-deflection change below which the held creep equilibrium is not solved again, m (a push of
+/// 0.45 mN on the bimetal tip): the release is then located to within this much deflection.
+const CREEP_SKIP: f64 = 2e-8;
 /// Time after the latch release after which an opened mechanism (the arm has reached its open stop)
 /// is held open even if parts still move (rebounds, the bimetal still pushing the loose trip bar), s:
 /// the opening takes 3-8 ms (DESIGN 5.1), nothing the outputs show changes afterwards.
@@ -144,6 +159,9 @@ struct Parts {
     bimetal_modes: usize,
     bimetal_bar: usize,
     open_stop: Option<usize>,
+    /// Constraint indices of the stops that may change their state on the latched creep path (the
+    /// rest stops of trip bar and latch); any other stop changing ends the path.
+    creep_stops: Vec<usize>,
 }
 
 /// Modal forces of the Lorentz load on a flexible arm per unit i^2, tabulated over theta_K (linear
@@ -194,6 +212,9 @@ struct Drive {
     di: f64,
     /// Thermal curvature of the bimetal, 1/m.
     kappa: f64,
+    /// Coulomb friction of the latch face at impending slip (the quasi-static creep path, where the
+    /// regularized law of the engine sees zero speed): T slides towards the face end.
+    slip: bool,
 }
 
 impl Drive {
@@ -228,6 +249,29 @@ fn contact_force(sys: &System, c: usize, q: &[f64], v: &[f64]) -> f64 {
     } else {
         0.0
     }
+}
+
+/// Adds the Coulomb friction of the latch face at impending slip of T towards the face end into `f`:
+/// mu F_n along the face tangent, on the cradle at T against the slip and on the latch at its face
+/// marker (a force along the face line has the same moment about any point of that line), with F_n the
+/// elastic normal force scaled by the face edge ramp, as in [`crate::mbd::Contact::add`] at a saturated
+/// tanh (the engine regularizes the friction with tanh(v_t / v_reg), v_reg = 1 mm/s, so that at the
+/// creep speeds of a thermal release, micrometres per second, it would carry almost none of it).
+fn add_latch_friction(sys: &System, c: usize, q: &[f64], f: &mut [f64]) {
+    let ct = &sys.contacts[c];
+    if ct.friction <= 0.0 {
+        return;
+    }
+    let zero = vec![0.0; q.len()];
+    let st = ct.state(&sys.markers, q, &zero);
+    let delta = -st.gap.value;
+    let w = ct.face_factor(st.s);
+    if delta <= 0.0 || w == 0.0 {
+        return;
+    }
+    let ft = ct.friction * w * ct.stiffness * delta.powf(ct.exponent);
+    add_point_force(sys, ct.mj, q, &zero, st.t * (-ft), f);
+    add_point_force(sys, ct.mi, q, &zero, st.t * ft, f);
 }
 
 impl Loads {
@@ -275,6 +319,9 @@ impl Loads {
             if let Some(m) = &self.arm_modal {
                 m.add(theta, i2, &mut f[d0 + 3..d0 + 3 + ix.arm_modes]);
             }
+        }
+        if dr.slip {
+            add_latch_friction(sys, ix.latch_face, q, f);
         }
         // thermal curvature of the bimetal
         if dr.kappa != 0.0 {
@@ -333,6 +380,27 @@ impl MbsProblem for Driven<'_> {
         c: &mut [f64],
     ) {
         self.sys.force_jacobians(t, q, v, topo, k, c);
+        if self.drive.slip {
+            // the friction of the creep path: K = -dQ/dq by central differences (a few coordinates
+            // of latch and cradle are involved; only static solves use it)
+            let n = q.len();
+            let c_latch = self.ix.latch_face;
+            let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
+            let mut qe = q.to_vec();
+            for col in 0..n {
+                let h = 1e-9 * q[col].abs().max(1e-3);
+                fp.iter_mut().for_each(|x| *x = 0.0);
+                fm.iter_mut().for_each(|x| *x = 0.0);
+                qe[col] = q[col] + h;
+                add_latch_friction(self.sys, c_latch, &qe, &mut fp);
+                qe[col] = q[col] - h;
+                add_latch_friction(self.sys, c_latch, &qe, &mut fm);
+                qe[col] = q[col];
+                for row in 0..n {
+                    k[row * n + col] -= (fp[row] - fm[row]) / (2.0 * h);
+                }
+            }
+        }
     }
     fn constraints(
         &self,
@@ -377,6 +445,65 @@ pub enum MechEvent {
     OpenStop(f64, f64),
     /// The mechanism came to rest after a trip.
     AtRest(f64),
+}
+
+/// One static equilibrium of the latched creep path (see [`Mechanism::creep`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CreepPoint {
+    /// Thermal curvature of the bimetal, 1/m.
+    pub kappa: f64,
+    /// Free tip deflection of the bimetal for that curvature, m.
+    pub free_deflection: f64,
+    /// Push of the bimetal tip on the trip bar, N.
+    pub push: f64,
+    /// Force of the trip bar on the latch lift point, N.
+    pub bar_latch: f64,
+    /// Normal force of the latch face on T (with the edge ramp), N.
+    pub latch_force: f64,
+    /// Position s of T on the latch face, m (the face ends at the face end of the model file).
+    pub latch_s: f64,
+    /// Penetration of T into the latch face, m.
+    pub latch_penetration: f64,
+}
+
+/// Why the latched creep path ends.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LimitReason {
+    /// The static solver finds no equilibrium next to the last one, even from a start within the
+    /// curvature tolerance (the message of the solver).
+    NoEquilibrium(String),
+    /// The equilibrium next to the last one no longer has the latch face carrying T (off the face, or
+    /// a stop of cradle, shaft or arm changed: the cradle is not held).
+    Unlatched,
+    /// The solver converged to an equilibrium that is not a neighbour of the last one (a jump of T on
+    /// the face or of the push beyond the continuity bounds).
+    Jump,
+    /// T has slid to the start of the rounded edge of the latch face. The flat face ends there; the
+    /// contact law's edge ramp (a smoothing for the dynamics: the force fades with s, its normal does
+    /// not turn with the edge) would carry the cradle further on a penetration that grows without
+    /// bound, where the rounded edge of the real latch turns its normal and pushes the latch open.
+    /// Integrating from here with the model's face does not give that snap either: below 1 mm/s its
+    /// regularized friction mu F_n tanh(v_t / v_reg) is a viscous damper of mu F_n / v_reg = 1.2 kN s/m
+    /// at T, and the latch creeps through the 0.2 mm edge at the bimetal's pace (measured at 2 Ir:
+    /// 11.5 s, T from 0.800 to 0.981 mm, the push rising from 6.28 to 6.58 N). So the latch face is
+    /// taken out at this point and the opening is integrated from the last equilibrium.
+    EdgeReached,
+}
+
+/// How a creep along the latched static path ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Creep {
+    /// The latch holds at the target curvature.
+    Held,
+    /// The path has a limit point below the target: the first curvature without a latched
+    /// neighbouring equilibrium (1/m, within [`Mechanism::creep_tolerance`] of the last one that has
+    /// it, which is the held state).
+    Limit {
+        /// Curvature of the limit point, 1/m.
+        kappa: f64,
+        /// Why the path ends there.
+        reason: LimitReason,
+    },
 }
 
 /// Kinematic outputs of the mechanism at the current time.
@@ -426,10 +553,13 @@ pub struct MechState {
     pub released: bool,
     /// The open stop has been reached once.
     pub at_open_stop: bool,
-    /// The latch face has been taken out by the thermal release.
+    /// The latch face has been taken out at the limit point of the thermal creep path.
     pub latch_disengaged: bool,
     /// Breaker time of the latch release, s (-1 before).
     pub release_time: f64,
+    /// Thermal curvature of the bimetal at the held equilibrium of the creep path, 1/m.
+    #[serde(default)]
+    pub creep_kappa: f64,
     /// Steps, rejected steps and Newton iterations of integrators before the present one.
     pub stats_base: [u64; 3],
     /// Kinematic outputs.
@@ -459,6 +589,9 @@ pub struct Mechanism {
     latch_stiffness: f64,
     /// The state of the last checkpoint.
     backup: Option<Backup>,
+    /// The creep path goes on into the edge ramp of the latch face instead of ending at its start
+    /// (diagnosis only: [`Mechanism::creep_path`]).
+    follow_edge: bool,
 }
 
 /// A checkpoint of the mechanism's state (the integrator's without a valid factorization).
@@ -552,6 +685,10 @@ impl Mechanism {
             bimetal_modes: modes(bimetal),
             bimetal_bar: contact("bimetal_bar")?,
             open_stop: sys.constraint_index("open_stop"),
+            creep_stops: ["trip_bar_rest", "latch_rest"]
+                .iter()
+                .filter_map(|n| sys.constraint_index(n))
+                .collect(),
         };
         let pivot = sys.markers[marker("ground/R")?].point;
         let cond = need(model.conductor.as_ref(), "a `[conductor]` table")?;
@@ -605,6 +742,7 @@ impl Mechanism {
             i0: 0.0,
             di: 0.0,
             kappa: 0.0,
+            slip: false,
         };
         let integ = {
             let mut p = Driven {
@@ -631,6 +769,7 @@ impl Mechanism {
                 at_open_stop: false,
                 latch_disengaged: false,
                 release_time: -1.0,
+                creep_kappa: 0.0,
                 stats_base: [0; 3],
                 kin: Kinematics::default(),
             },
@@ -641,6 +780,7 @@ impl Mechanism {
             bimetal_length,
             latch_stiffness: 0.0,
             backup: None,
+            follow_edge: false,
         };
         m.latch_stiffness = m.sys.contacts[m.ix.latch_face].stiffness;
         m.settle(0.0, &drive)?;
@@ -775,6 +915,7 @@ impl Mechanism {
             i0: 0.0,
             di: 0.0,
             kappa: 0.0,
+            slip: false,
         };
         self.settle(0.0, &drive)?;
         self.fk0 = contact_force(&self.sys, self.ix.contact_k, &self.st.q_held, &zero);
@@ -928,8 +1069,9 @@ impl Mechanism {
         }
     }
 
-    /// Takes the latch face out of (or back into) the model: the thermal release lets the cradle go
-    /// at the located instant instead of integrating the seconds-long creep of trip bar and latch.
+    /// Takes the latch face out of (or back into) the model: at the limit point of the thermal creep
+    /// path the latch lets the cradle go (see [`LimitReason::EdgeReached`] for why the model's face
+    /// cannot integrate that release itself).
     fn disengage_latch(&mut self, off: bool) {
         self.st.latch_disengaged = off;
         self.sys.contacts[self.ix.latch_face].stiffness =
@@ -988,7 +1130,9 @@ impl Mechanism {
 
     /// Advances from `t0` to `t1` (breaker time, s) with i(t) = i0 + di (t - t0) and the bimetal free
     /// deflection going linearly from `f0` to `f1` (m); `wake_at` is the first time in the interval at
-    /// which the current-driven loads exceed the Static thresholds (the breaker locates it). Events go
+    /// which the current-driven loads exceed the Static thresholds (the breaker locates it); the thermal
+    /// release is found by the mechanism itself, as the limit point of its latched creep path
+    /// ([`Mechanism::creep`]) followed while the bimetal pushes the trip bar. Events go
     /// to `events`; `pieces` receives (time, gap) at the end of every piece of the advance so that the
     /// arc can follow the gap.
     ///
@@ -1005,7 +1149,6 @@ impl Mechanism {
         f0: f64,
         f1: f64,
         wake_at: Option<f64>,
-        thermal_release_at: Option<f64>,
         max_piece: f64,
         events: &mut Vec<MechEvent>,
         pieces: &mut Vec<(f64, f64)>,
@@ -1021,47 +1164,65 @@ impl Mechanism {
             i0,
             di,
             kappa: kappa_at(t),
+            slip: false,
         };
         let mut t = t0;
         if self.st.mode == Mode::Static {
             let mut start = wake_at;
-            let touching = self.bimetal_touches(f0.max(f1));
-            if touching {
-                // quasi-static creep of bimetal, trip bar and latch: the equilibrium at the end of the
-                // interval (or at the release) for the outputs; where the solver does not converge
-                // (the trip bar lifting off its rest, the latch starting to slide) the last one is kept
-                let end = [start, thermal_release_at]
-                    .into_iter()
-                    .flatten()
-                    .fold(t1, f64::min);
-                self.latched_equilibrium(end, &drive_at(end));
-            }
-            if let Some(tr) = thermal_release_at
-                && start.is_none_or(|s| tr <= s)
-            {
-                // the thermal release: the latch lets go of the cradle
-                self.disengage_latch(true);
-                self.st.released = true;
-                self.st.release_time = tr;
-                events.push(MechEvent::LatchReleased(tr));
-                start = Some(tr);
+            let end = start.map_or(t1, |s| s.min(t1));
+            let k_end = kappa_at(end);
+            let to_f = 0.5 * len * len;
+            // the creep path is followed while the bimetal touches the trip bar in the interval or the
+            // held equilibrium is one of the path's (the bimetal cooling off it)
+            let engaged = self.bimetal_touches(f0.max(f1))
+                || self.bimetal_touches(self.st.creep_kappa * to_f);
+            let mut moved = false;
+            let mut limit = None;
+            if engaged && (k_end - self.st.creep_kappa).abs() * to_f > CREEP_SKIP {
+                // quasi-static creep of bimetal, trip bar and latch: continuation of the latched
+                // equilibrium to the end of the interval (or to the wake time), or to its limit point
+                moved = true;
+                let d = Drive {
+                    slip: true,
+                    ..drive_at(end)
+                };
+                if let Creep::Limit { kappa, .. } = self.creep(end, &d, None) {
+                    // the time at which the linear deflection of the interval reaches the limit point
+                    let (ka, kb) = (kappa_at(t0), kappa_at(t1));
+                    let tr = if kb > ka {
+                        t0 + (t1 - t0) * ((kappa - ka) / (kb - ka)).clamp(0.0, 1.0)
+                    } else {
+                        t0
+                    };
+                    let tr = tr.min(end);
+                    limit = Some(tr);
+                    start = limit;
+                    // the thermal release: the latch lets go of the cradle
+                    self.disengage_latch(true);
+                    self.st.released = true;
+                    self.st.release_time = tr;
+                    events.push(MechEvent::LatchReleased(tr));
+                }
             }
             match start {
                 None => {
                     pieces.push((t1, 0.0));
-                    if touching {
+                    if moved {
                         self.update_kinematics();
                     }
                     return Ok(());
                 }
                 Some(ts) => {
                     pieces.push((ts, 0.0));
-                    // the equilibrium under the loads at the wake time (the electrodynamic force has
-                    // grown since the last solve), so that the dynamics start at rest
-                    let saved = (self.st.q_held.clone(), self.st.topo_held.clone());
-                    if self.settle(ts, &drive_at(ts)).is_err() {
-                        (self.st.q_held, self.st.topo_held) = saved;
+                    if limit.is_none() {
+                        // the equilibrium under the loads at the wake time (the electrodynamic force
+                        // has grown since the last solve), so that the dynamics start at rest
+                        let saved = (self.st.q_held.clone(), self.st.topo_held.clone());
+                        if self.settle(ts, &drive_at(ts)).is_err() {
+                            (self.st.q_held, self.st.topo_held) = saved;
+                        }
                     }
+                    // at the creep path's limit point the dynamics start from its last equilibrium
                     self.wake(ts, &drive_at(ts))?;
                     t = ts;
                 }
@@ -1114,19 +1275,187 @@ impl Mechanism {
         Ok(())
     }
 
-    /// Tries the static equilibrium at `t`; keeps it and returns true when the latch still holds.
-    #[allow(clippy::must_use_candidate)]
-    fn latched_equilibrium(&mut self, t: f64, drive: &Drive) -> bool {
-        let saved = self.st.q_held.clone();
-        let r = self.settle(t, drive);
-        let ok = r.is_ok() && {
-            let zero = vec![0.0; saved.len()];
-            contact_force(&self.sys, self.ix.latch_face, &self.st.q_held, &zero) > 0.0
-        };
-        if !ok {
-            self.st.q_held = saved;
+    /// Free-deflection tolerance of the creep path's limit point expressed as curvature, 1/m.
+    #[must_use]
+    pub fn creep_tolerance(&self) -> f64 {
+        self.loads.kappa(CREEP_TOL)
+    }
+
+    /// The held configuration as a point of the creep path at curvature `kappa` (1/m).
+    fn creep_point(&self, kappa: f64) -> CreepPoint {
+        let q = &self.st.q_held;
+        let zero = vec![0.0; q.len()];
+        let (sys, ix) = (&self.sys, &self.ix);
+        let face = &sys.contacts[ix.latch_face];
+        let st = face.state(&sys.markers, q, &zero);
+        let l = self.loads.bimetal_length;
+        CreepPoint {
+            kappa,
+            free_deflection: 0.5 * kappa * l * l,
+            push: contact_force(sys, ix.bimetal_bar, q, &zero),
+            bar_latch: self
+                .sys
+                .contacts
+                .iter()
+                .position(|c| c.name == "bar_latch")
+                .map_or(0.0, |c| contact_force(sys, c, q, &zero)),
+            latch_force: face.force_at(&sys.markers, q, &zero, 1.0),
+            latch_s: st.s,
+            latch_penetration: (-st.gap.value).max(0.0),
         }
-        ok
+    }
+
+    /// One increment of the creep path: the equilibrium at curvature `kappa` (1/m) from the held one
+    /// (with the latch-face friction at impending slip when `drive.slip`). Kept when it exists, still carries T on the
+    /// latch face with cradle, shaft and arm on the stops they were on, and is a neighbour of the held
+    /// one; otherwise the held state is restored and the reason returned.
+    fn creep_step(&mut self, t: f64, drive: &Drive, kappa: f64) -> Result<(), LimitReason> {
+        let before = self.creep_point(self.st.creep_kappa);
+        let saved = (self.st.q_held.clone(), self.st.topo_held.clone());
+        let d = Drive { kappa, ..*drive };
+        let r = match self.settle(t, &d) {
+            Err(e) => Err(LimitReason::NoEquilibrium(e.to_string())),
+            Ok(()) => {
+                let after = self.creep_point(kappa);
+                let stops_kept = self.sys.stops.iter().all(|sd| {
+                    let c = sd.constraint;
+                    self.ix.creep_stops.contains(&c)
+                        || self.st.topo_held.active[c] == saved.1.active[c]
+                });
+                let zero = vec![0.0; self.st.q_held.len()];
+                let closed = self.sys.contacts[self.ix.contact_k]
+                    .state(&self.sys.markers, &self.st.q_held, &zero)
+                    .gap
+                    .value
+                    < 0.0;
+                let face = &self.sys.contacts[self.ix.latch_face];
+                let edge_start = face.face.map_or(f64::INFINITY, |(_, b)| b - face.edge);
+                if after.latch_force <= 0.0 || !stops_kept || !closed {
+                    Err(LimitReason::Unlatched)
+                } else if after.latch_s >= edge_start && !self.follow_edge {
+                    Err(LimitReason::EdgeReached)
+                } else if (after.latch_s - before.latch_s).abs() > CREEP_MAX_SLIDE
+                    || (after.push - before.push).abs() > CREEP_MAX_PUSH
+                {
+                    Err(LimitReason::Jump)
+                } else {
+                    Ok(())
+                }
+            }
+        };
+        match r {
+            Ok(()) => self.st.creep_kappa = kappa,
+            Err(_) => (self.st.q_held, self.st.topo_held) = saved,
+        }
+        r
+    }
+
+    /// Follows the latched static path of the thermal creep (bimetal, trip bar and latch move
+    /// quasi-statically: their inertia is negligible on the thermal time scale) by continuation in the
+    /// bimetal curvature, from the held equilibrium at [`MechState::creep_kappa`] to `drive.kappa`:
+    /// each increment starts from the last equilibrium, is halved when the equilibrium does not exist
+    /// or is not a latched neighbour, and doubled again after two successes. The contact laws are the
+    /// model's (the compliant bimetal-bar and bar-latch onsets, the latch face with its edge ramp),
+    /// with the latch-face Coulomb friction at impending slip towards the face end: a rate-independent
+    /// friction is what holds a latch creeping at micrometres per second. When an increment of less
+    /// than [`Mechanism::creep_tolerance`] fails, the path has reached its limit point: the held state
+    /// is the last equilibrium before it. Every accepted equilibrium is appended to `trace` if given.
+    ///
+    /// On a falling curvature the path is followed back with the same friction direction (no
+    /// stick-slip hysteresis: the latch returns as it came).
+    fn creep(&mut self, t: f64, drive: &Drive, mut trace: Option<&mut Vec<CreepPoint>>) -> Creep {
+        let target = drive.kappa;
+        let tol = self.creep_tolerance();
+        let mut h = target - self.st.creep_kappa;
+        let mut streak = 0;
+        while self.st.creep_kappa != target {
+            let k0 = self.st.creep_kappa;
+            let k = if (target - k0).abs() <= h.abs() {
+                target
+            } else {
+                k0 + h
+            };
+            match self.creep_step(t, drive, k) {
+                Ok(()) => {
+                    if let Some(tr) = trace.as_deref_mut() {
+                        tr.push(self.creep_point(k));
+                    }
+                    streak += 1;
+                    if streak >= 2 {
+                        h *= 2.0;
+                    }
+                }
+                Err(reason) => {
+                    if (k - k0).abs() <= tol {
+                        return Creep::Limit { kappa: k, reason };
+                    }
+                    streak = 0;
+                    h = 0.5 * (k - k0);
+                }
+            }
+        }
+        Creep::Held
+    }
+
+    /// The latched creep path from the held state, without current, in increments of `step` (m) of
+    /// the bimetal's free deflection up to `f_max` (m) or to its limit point: every equilibrium of the
+    /// continuation and how it ended. The mechanism is left at the last equilibrium (measure on a
+    /// clone).
+    ///
+    /// `friction`: with the latch-face Coulomb friction at impending slip (as the breaker runs it), or
+    /// without (the engine's regularized friction at zero speed: the static solve before this path).
+    /// `follow_edge`: go on past the start of the face's rounded edge into the contact law's edge ramp
+    /// (diagnosis of the static solver there) instead of ending the path at [`LimitReason::EdgeReached`].
+    pub fn creep_path(
+        &mut self,
+        step: f64,
+        f_max: f64,
+        friction: bool,
+        follow_edge: bool,
+    ) -> (Vec<CreepPoint>, Creep) {
+        self.follow_edge = follow_edge;
+        let mut trace = vec![self.creep_point(self.st.creep_kappa)];
+        let drive = |kappa| Drive {
+            t_offset: 0.0,
+            t0: 0.0,
+            i0: 0.0,
+            di: 0.0,
+            kappa,
+            slip: friction,
+        };
+        let mut f = 0.5 * self.st.creep_kappa * self.bimetal_length * self.bimetal_length;
+        while f < f_max {
+            f = (f + step).min(f_max);
+            let k = self.loads.kappa(f);
+            let r = self.creep(0.0, &drive(k), Some(&mut trace));
+            if r != Creep::Held {
+                self.follow_edge = false;
+                self.update_kinematics();
+                return (trace, r);
+            }
+        }
+        self.follow_edge = false;
+        self.update_kinematics();
+        (trace, Creep::Held)
+    }
+
+    /// The thermal release point of the mechanism, measured by the creep path without current from the
+    /// held state (on a copy): the bimetal's free deflection beyond the dial gap at the limit point
+    /// (m) and its push on the trip bar there (N). The thermal calibration places the dial with them.
+    ///
+    /// # Errors
+    /// [`MechanismError::Model`] when the path has no limit point within 10 mm of deflection.
+    pub fn release_point(&self) -> Result<(f64, f64), MechanismError> {
+        let mut probe = self.clone();
+        let gap = -self.sys.contacts[self.ix.bimetal_bar].point_radius;
+        let (trace, end) = probe.creep_path(1e-4, gap + 1e-2, true, false);
+        match (end, trace.last()) {
+            (Creep::Limit { .. }, Some(p)) => Ok((p.free_deflection - gap, p.push)),
+            _ => Err(MechanismError::Model(
+                "the latched creep path has no limit point within 10 mm of bimetal deflection"
+                    .into(),
+            )),
+        }
     }
 
     fn on_event(&mut self, index: usize, t: f64, events: &mut Vec<MechEvent>) {

@@ -278,10 +278,33 @@ impl Breaker {
         params.contact_force = mech.closed_contact_force();
         params.armature_gap = mech.armature_rest_gap();
         params.bimetal.length = mech.bimetal_length();
-        let pole = Pole::new(params).map_err(BuildError::Thermal)?;
-        let calibration = calibrate(&pole.params, &pole).map_err(BuildError::Calibration)?;
+        // the thermal release point of this mechanism (its creep path's limit point, first at the model
+        // file's dial): push on the trip bar and the bimetal tip's travel from first touch
+        let release = |mech: &Mechanism, p: &mut Params| -> Result<(), BuildError> {
+            let (f_release, push) = mech.release_point().map_err(BuildError::Mechanism)?;
+            p.latch_release_force = push;
+            p.latch_release_travel = f_release - push / p.bimetal.tip_stiffness();
+            Ok(())
+        };
+        release(&mech, &mut params)?;
+        let mut pole = Pole::new(params).map_err(BuildError::Thermal)?;
+        let mut calibration = calibrate(&pole.params, &pole).map_err(BuildError::Calibration)?;
         mech.calibrate(calibration.armature_preload, calibration.tripbar_gap)
             .map_err(BuildError::Mechanism)?;
+        // the release point measured again at the calibrated dial (the bimetal touches the trip bar
+        // already bent, at a slightly different contact geometry: measured 0.7 % less push), until the
+        // dial stays put
+        for _ in 0..4 {
+            release(&mech, &mut pole.params)?;
+            let next = calibrate(&pole.params, &pole).map_err(BuildError::Calibration)?;
+            let moved = (next.tripbar_gap - calibration.tripbar_gap).abs();
+            calibration = next;
+            mech.calibrate(calibration.armature_preload, calibration.tripbar_gap)
+                .map_err(BuildError::Mechanism)?;
+            if moved < 1e-9 {
+                break;
+            }
+        }
         let fk0 = mech.closed_contact_force();
         // |i| at which the electrodynamic force reaches the wake fraction of F_K (monotone in |i|)
         let target = mechanism::BLOW_OPEN_WAKE * fk0;
@@ -557,12 +580,10 @@ impl Breaker {
         } else {
             None
         };
-        let thermal = if was_static && !self.state.tripped {
-            self.thermal_release_time(t0, t1, f0, f1)
-        } else {
-            None
-        };
-        let max_piece = if was_static && wake.is_none() && thermal.is_none() {
+        // the thermal release, if any, is the limit point of the mechanism's creep path: the dynamics
+        // may start inside the interval whenever the bimetal pushes the trip bar
+        let creeping = self.mech.bimetal_touches(f0.max(f1));
+        let max_piece = if was_static && wake.is_none() && !creeping {
             t1 - t0
         } else {
             ARC_PIECE
@@ -579,7 +600,6 @@ impl Breaker {
             f0,
             f1,
             wake.map(|w| w.0),
-            thermal,
             max_piece,
             &mut mev,
             &mut pieces,
@@ -705,24 +725,6 @@ impl Breaker {
         self.mech_events = mev;
         self.pieces = pieces;
         AdvanceError::Mechanism { time: t0, reason }
-    }
-
-    /// The thermal release in [`t0`, `t1`], located on the linear bimetal deflection `f0` -> `f1` (m): the
-    /// push of Eq. (11) on the trip bar, k_c (f - gap - travel), reaches the push at which the mechanism
-    /// releases (both from the mechanism: [`Params::latch_release_force`],
-    /// [`Params::latch_release_travel`]). The creep of trip bar and latch itself is quasi-static.
-    fn thermal_release_time(&self, t0: f64, t1: f64, f0: f64, f1: f64) -> Option<f64> {
-        let p = self.params();
-        let target = self.calibration.tripbar_gap
-            + p.latch_release_travel
-            + p.latch_release_force / p.bimetal.tip_stiffness();
-        if f0 >= target {
-            Some(t0)
-        } else if f1 >= target && f1 > f0 {
-            Some(t0 + (t1 - t0) * (target - f0) / (f1 - f0))
-        } else {
-            None
-        }
     }
 
     /// First time in [`t0`, `t1`] at which the current-driven loads exceed the mechanism's Static
