@@ -128,10 +128,11 @@ impl Default for Params {
                 youngs_modulus: 1.7e11,
                 flat_temperature: 293.15,
             },
-            // those of the default mechanism; `Breaker::new` replaces them with the values measured on the
-            // mechanism it builds (tests/breaker_creep.rs)
-            latch_release_force: 6.2785,
-            latch_release_travel: 0.4645e-3,
+            // start values of the FMI parameters only (modelDescription.xml, those of the earlier
+            // quasi-static criterion): `Breaker::new` replaces them with the values measured on the
+            // mechanism it builds (default mechanism: 6.2785 N after 0.4645 mm, tests/breaker_creep.rs)
+            latch_release_force: 3.19,
+            latch_release_travel: 0.52e-3,
             // DESIGN 4.3 asks for true. In this version the flexible mechanism fails inside the
             // integrator when the electrodynamic force blows the flexible arm onto its blow-open stop
             // (a 20 kA short circuit: step size below h_min at 2.06 ms), so the default is the rigid
