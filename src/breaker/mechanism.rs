@@ -1448,7 +1448,21 @@ impl Mechanism {
     pub fn release_point(&self) -> Result<(f64, f64), MechanismError> {
         let mut probe = self.clone();
         let gap = -self.sys.contacts[self.ix.bimetal_bar].point_radius;
-        let (trace, end) = probe.creep_path(1e-4, gap + 1e-2, true, false);
+        // in one increment to the first touch (the free bimetal bends linearly), then along the path
+        let touch = Drive {
+            t_offset: 0.0,
+            t0: 0.0,
+            i0: 0.0,
+            di: 0.0,
+            kappa: self.loads.kappa(gap.max(0.0)),
+            slip: true,
+        };
+        if probe.creep(0.0, &touch, None) != Creep::Held {
+            return Err(MechanismError::Model(
+                "the bimetal cannot reach the trip bar in static equilibrium".into(),
+            ));
+        }
+        let (trace, end) = probe.creep_path(5e-4, gap + 1e-2, true, false);
         match (end, trace.last()) {
             (Creep::Limit { .. }, Some(p)) => Ok((p.free_deflection - gap, p.push)),
             _ => Err(MechanismError::Model(

@@ -278,22 +278,22 @@ impl Breaker {
         params.contact_force = mech.closed_contact_force();
         params.armature_gap = mech.armature_rest_gap();
         params.bimetal.length = mech.bimetal_length();
-        // the thermal release point of this mechanism (its creep path's limit point, first at the model
-        // file's dial): push on the trip bar and the bimetal tip's travel from first touch
+        // the thermal release point of this mechanism (its creep path's limit point, measured at the
+        // calibrated dial below): push on the trip bar and the bimetal tip's travel from first touch
         let release = |mech: &Mechanism, p: &mut Params| -> Result<(), BuildError> {
             let (f_release, push) = mech.release_point().map_err(BuildError::Mechanism)?;
             p.latch_release_force = push;
             p.latch_release_travel = f_release - push / p.bimetal.tip_stiffness();
             Ok(())
         };
-        release(&mech, &mut params)?;
         let mut pole = Pole::new(params).map_err(BuildError::Thermal)?;
         let mut calibration = calibrate(&pole.params, &pole).map_err(BuildError::Calibration)?;
         mech.calibrate(calibration.armature_preload, calibration.tripbar_gap)
             .map_err(BuildError::Mechanism)?;
-        // the release point measured again at the calibrated dial (the bimetal touches the trip bar
-        // already bent, at a slightly different contact geometry: measured 0.7 % less push), until the
-        // dial stays put
+        // the dial placed with the start values first, then with the release point measured at the dial
+        // (the bimetal touches the trip bar already bent: the contact geometry, and so the release
+        // point, depend a little on the dial: measured 0.7 % of push over the 1.33 mm dial), until the
+        // dial moves by less than 5 um (a release push 2e-4 N off): two measurements
         for _ in 0..4 {
             release(&mech, &mut pole.params)?;
             let next = calibrate(&pole.params, &pole).map_err(BuildError::Calibration)?;
@@ -301,7 +301,7 @@ impl Breaker {
             calibration = next;
             mech.calibrate(calibration.armature_preload, calibration.tripbar_gap)
                 .map_err(BuildError::Mechanism)?;
-            if moved < 1e-9 {
+            if moved < 5e-6 {
                 break;
             }
         }
