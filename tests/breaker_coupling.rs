@@ -60,10 +60,13 @@ fn magnetic_trip_opens_the_contacts_and_draws_an_arc() {
     }
     assert!(b.state.tripped);
     assert_eq!(b.state.trip_cause, TripCause::Magnetic);
-    assert!(
-        log.iter()
-            .any(|e| matches!(e, Event::ContactSeparated { .. }))
-    );
+    assert!(log.iter().any(|e| matches!(
+        e,
+        Event::ContactSeparated {
+            blow_open: false,
+            ..
+        }
+    )));
     let st = b.mechanism().stats();
     println!(
         "max angle {:.1} deg; mechanism steps {}, rejected {}, Newton iterations {} over 30 ms",
@@ -168,17 +171,22 @@ fn default_mechanism_survives_a_forced_20_ka_current() {
         b.state.trip_cause
     );
     assert!(b.state.tripped && k.gap > 5e-3);
-    // the contacts part before the latch releases: blown open
-    let sep = events
+    // the contacts are blown open: the arm leaves the shaft's carry, which is still near its closed
+    // position (the mechanism needs 1-3 ms from the latch release to bring the shaft to the arm)
+    let (sep, blown) = events
         .iter()
         .find_map(|e| match e {
-            Event::ContactSeparated { time, .. } => Some(*time),
+            Event::ContactSeparated {
+                time, blow_open, ..
+            } => Some((*time, *blow_open)),
             _ => None,
         })
         .unwrap();
+    println!("separation {:.3} ms, blown open {blown}", sep * 1e3);
     assert!(
-        sep < b.state.trip_time,
-        "separation {sep}, release {}",
+        blown,
+        "separation at {sep} s, latch release {} s: not blown open",
         b.state.trip_time
     );
+    assert!(sep < b.state.trip_time + 1e-3);
 }

@@ -116,7 +116,8 @@ pub enum Event {
         time: f64,
         /// Current at that instant, A.
         current: f64,
-        /// With the latch still holding: blown open by the electrodynamic force.
+        /// Blown open: |i| at separation above the calibrated blow-open current (the electrodynamic
+        /// force did most of the parting), whether or not the latch had let go.
         blow_open: bool,
     },
     /// The contacts touched again.
@@ -249,6 +250,10 @@ impl std::fmt::Debug for Breaker {
     }
 }
 
+/// Fraction of the magnetic threshold current at which the mechanism's dynamics start (the armature
+/// pull is then 0.9 of its preload).
+const WAKE_MARGIN: f64 = 0.95;
+
 impl Breaker {
     /// Builds the mechanism of `model`, calibrates the settings, and starts cold (every node at the
     /// ambient temperature), closed and latched, with zero current.
@@ -278,10 +283,33 @@ impl Breaker {
         params.contact_force = mech.closed_contact_force();
         params.armature_gap = mech.armature_rest_gap();
         params.bimetal.length = mech.bimetal_length();
-        let pole = Pole::new(params).map_err(BuildError::Thermal)?;
-        let calibration = calibrate(&pole.params, &pole).map_err(BuildError::Calibration)?;
+        // the thermal release point of this mechanism (its creep path's limit point, measured at the
+        // calibrated dial below): push on the trip bar and the bimetal tip's travel from first touch
+        let release = |mech: &Mechanism, p: &mut Params| -> Result<(), BuildError> {
+            let (f_release, push) = mech.release_point().map_err(BuildError::Mechanism)?;
+            p.latch_release_force = push;
+            p.latch_release_travel = f_release - push / p.bimetal.tip_stiffness();
+            Ok(())
+        };
+        let mut pole = Pole::new(params).map_err(BuildError::Thermal)?;
+        let mut calibration = calibrate(&pole.params, &pole).map_err(BuildError::Calibration)?;
         mech.calibrate(calibration.armature_preload, calibration.tripbar_gap)
             .map_err(BuildError::Mechanism)?;
+        // the dial placed with the start values first, then with the release point measured at the dial
+        // (the bimetal touches the trip bar already bent: the contact geometry, and so the release
+        // point, depend a little on the dial: measured 0.7 % of push over the 1.33 mm dial), until the
+        // dial moves by less than 5 um (a release push 2e-4 N off): two measurements
+        for _ in 0..4 {
+            release(&mech, &mut pole.params)?;
+            let next = calibrate(&pole.params, &pole).map_err(BuildError::Calibration)?;
+            let moved = (next.tripbar_gap - calibration.tripbar_gap).abs();
+            calibration = next;
+            mech.calibrate(calibration.armature_preload, calibration.tripbar_gap)
+                .map_err(BuildError::Mechanism)?;
+            if moved < 5e-6 {
+                break;
+            }
+        }
         let fk0 = mech.closed_contact_force();
         // |i| at which the electrodynamic force reaches the wake fraction of F_K (monotone in |i|)
         let target = mechanism::BLOW_OPEN_WAKE * fk0;
@@ -557,12 +585,10 @@ impl Breaker {
         } else {
             None
         };
-        let thermal = if was_static && !self.state.tripped {
-            self.thermal_release_time(t0, t1, f0, f1)
-        } else {
-            None
-        };
-        let max_piece = if was_static && wake.is_none() && thermal.is_none() {
+        // the thermal release, if any, is the limit point of the mechanism's creep path: the dynamics
+        // may start inside the interval whenever the bimetal pushes the trip bar
+        let creeping = self.mech.bimetal_touches(f0.max(f1));
+        let max_piece = if was_static && wake.is_none() && !creeping {
             t1 - t0
         } else {
             ARC_PIECE
@@ -579,7 +605,6 @@ impl Breaker {
             f0,
             f1,
             wake.map(|w| w.0),
-            thermal,
             max_piece,
             &mut mev,
             &mut pieces,
@@ -593,11 +618,15 @@ impl Breaker {
                 _ => (pieces.first().map_or(t0, |p| p.0), TripCause::Thermal),
             };
             self.state.wake_cause = cause;
-            self.events.push(Event::MechanismMoving {
-                time,
-                cause,
-                current: current_at(time),
-            });
+            // a magnetic wake starts the dynamics below the armature's preload; the armature's own
+            // departure from its rest stop is the "mechanism moving" event then
+            if cause != TripCause::Magnetic {
+                self.events.push(Event::MechanismMoving {
+                    time,
+                    cause,
+                    current: current_at(time),
+                });
+            }
         }
         for e in &mev {
             match *e {
@@ -618,11 +647,14 @@ impl Breaker {
                     }
                 }
                 MechEvent::Separated(time) => {
-                    // blown open: the electrodynamic force woke the mechanism and the latch holds
-                    let blow_open = !self.state.tripped
-                        && self.state.wake_cause == TripCause::Electrodynamic
-                        && self.mech.st.kin.latched;
-                    if blow_open {
+                    // blown open: the electrodynamic force on the closed contacts exceeded half the
+                    // closed contact force (|i| above the calibrated blow-open current), it did most
+                    // of the parting, whether or not the latch had let go by then (the mechanism
+                    // needs 1-3 ms from the release to part the contacts); below it the contacts
+                    // were parted by the shaft taking the spring force off, the electrodynamic force
+                    // only made it earlier
+                    let blow_open = current_at(time).abs() >= self.blow_open_current;
+                    if blow_open && !self.state.tripped {
                         self.state.trip_cause = TripCause::Electrodynamic;
                     }
                     self.events.push(Event::ContactSeparated {
@@ -636,6 +668,11 @@ impl Breaker {
                     self.events.push(Event::OpenStop { time, speed });
                 }
                 MechEvent::AtRest(time) => self.events.push(Event::AtRest { time }),
+                MechEvent::ArmatureMoving(time) => self.events.push(Event::MechanismMoving {
+                    time,
+                    cause: TripCause::Magnetic,
+                    current: current_at(time),
+                }),
             }
         }
         // the arc follows the gap piece by piece
@@ -707,29 +744,14 @@ impl Breaker {
         AdvanceError::Mechanism { time: t0, reason }
     }
 
-    /// The thermal release in [`t0`, `t1`], located on the linear bimetal deflection `f0` -> `f1` (m): the
-    /// push of Eq. (11) on the trip bar, k_c (f - gap - travel), reaches the push at which the mechanism
-    /// releases (both from the mechanism: [`Params::latch_release_force`],
-    /// [`Params::latch_release_travel`]). The creep of trip bar and latch itself is quasi-static.
-    fn thermal_release_time(&self, t0: f64, t1: f64, f0: f64, f1: f64) -> Option<f64> {
-        let p = self.params();
-        let target = self.calibration.tripbar_gap
-            + p.latch_release_travel
-            + p.latch_release_force / p.bimetal.tip_stiffness();
-        if f0 >= target {
-            Some(t0)
-        } else if f1 >= target && f1 > f0 {
-            Some(t0 + (t1 - t0) * (target - f0) / (f1 - f0))
-        } else {
-            None
-        }
-    }
-
     /// First time in [`t0`, `t1`] at which the current-driven loads exceed the mechanism's Static
     /// thresholds, and which: the armature pull its calibrated preload (|i| reaches the magnetic
     /// threshold; the pull is monotone in |i|), or the electrodynamic force its wake fraction of F_K.
     fn wake_time(&self, t0: f64, t1: f64, i0: f64, di: f64) -> Option<(f64, TripCause)> {
-        let mag = self.calibration.magnetic_threshold;
+        // the dynamics start a little below the preload, so that the armature's rest stop still
+        // carries a clear force there and its release is an event of the integration (at the
+        // preload itself that force is zero and its sign round-off)
+        let mag = WAKE_MARGIN * self.calibration.magnetic_threshold;
         let ed = self.blow_open_current;
         let (thr, cause) = if mag <= ed {
             (mag, TripCause::Magnetic)

@@ -90,7 +90,7 @@ fn log_events(inst: &mut Instance) {
             } => format!(
                 "t = {time:.9} s: contact separation at i = {current:.3} A{}",
                 if blow_open {
-                    " (blown open by the electrodynamic force, latch holding)"
+                    " (blown open by the electrodynamic force)"
                 } else {
                     ""
                 }
