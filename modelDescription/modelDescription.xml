@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FlexTrip" guid="{1d915f9a-3404-0287-e415-5b95a4260469}" description="Trip mechanism of a 160 A moulded-case circuit breaker pole: electro-thermal-magnetic release physics, current in, forces, temperatures, voltage and trip state out" version="0.1.0" generationTool="flextrip 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FlexTrip" guid="{d1dc396b-9d91-9dba-2ed9-125bc2c52cd9}" description="Trip mechanism of a 160 A moulded-case circuit breaker pole: electro-thermal-magnetic release physics, current in, forces, temperatures, voltage and trip state out" version="0.1.0" generationTool="flextrip 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FlexTrip" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="A">
@@ -273,12 +273,6 @@
     <ScalarVariable name="bimetal.flat_temperature" valueReference="1035" description="Temperature at which the strip is flat" causality="parameter" variability="fixed">
       <Real declaredType="Temperature" unit="K" displayUnit="degC" min="173.15" max="473.15" start="293.15"/>
     </ScalarVariable>
-    <ScalarVariable name="latch.release_force" valueReference="1040" description="Bimetal push at which the mechanism releases the latch in quasi-static creep (a property of the mechanism model, used by the thermal calibration)" causality="parameter" variability="fixed">
-      <Real declaredType="Force" unit="N" start="3.19"/>
-    </ScalarVariable>
-    <ScalarVariable name="latch.release_travel" valueReference="1041" description="Travel of the bimetal tip from first touch of the trip bar to latch release (a property of the mechanism model, used by the thermal calibration)" causality="parameter" variability="fixed">
-      <Real declaredType="Length" unit="m" displayUnit="mm" min="0" max="0.01" start="0.00052"/>
-    </ScalarVariable>
     <ScalarVariable name="magnet.turns" valueReference="1050" description="Turns of the release winding (1: the busbar passes once)" causality="parameter" variability="fixed">
       <Real min="1" max="100" start="1"/>
     </ScalarVariable>
@@ -384,6 +378,12 @@
     <ScalarVariable name="calibration.blow_open_current" valueReference="2008" description="Current above which the electrodynamic force reaches half the closed contact force and the mechanism is integrated" causality="calculatedParameter" variability="fixed">
       <Real declaredType="ElectricCurrent" unit="A"/>
     </ScalarVariable>
+    <ScalarVariable name="latch.release_force" valueReference="2009" description="Bimetal push on the trip bar at which the latch releases in quasi-static creep (measured on the mechanism: the limit point of the latched creep path)" causality="calculatedParameter" variability="fixed">
+      <Real declaredType="Force" unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="latch.release_travel" valueReference="2010" description="Travel of the bimetal tip from first touch of the trip bar to the latch release (measured with latch.release_force)" causality="calculatedParameter" variability="fixed">
+      <Real declaredType="Length" unit="m" displayUnit="mm"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -449,6 +449,8 @@
       <Unknown index="29"/>
       <Unknown index="30"/>
       <Unknown index="31"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
       <Unknown index="80"/>
       <Unknown index="81"/>
       <Unknown index="82"/>

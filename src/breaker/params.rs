@@ -128,9 +128,10 @@ impl Default for Params {
                 youngs_modulus: 1.7e11,
                 flat_temperature: 293.15,
             },
-            // start values of the FMI parameters only (modelDescription.xml, those of the earlier
-            // quasi-static criterion): `Breaker::new` replaces them with the values measured on the
-            // mechanism it builds (default mechanism: 6.2785 N after 0.4645 mm, tests/breaker_creep.rs)
+            // start values of the dial iteration in `Breaker::new` only (those of the earlier
+            // quasi-static criterion), which replaces them with the values measured on the mechanism
+            // it builds (default mechanism: 6.2785 N after 0.4645 mm, tests/breaker_creep.rs); the
+            // FMI calculated parameters latch.release_force/travel report the measured values
             latch_release_force: 3.19,
             latch_release_travel: 0.52e-3,
             // DESIGN 4.3: the paper's "considering structure flexibility" is the default.

@@ -310,8 +310,6 @@ pub static VARIABLES: &[Variable] = &[
     param("bimetal.specific_deflection", 1033, Some("1/K"), "Specific thermal deflection k, Eq. (11)", |p| p.bimetal.specific_deflection, |p, v| p.bimetal.specific_deflection = v, Positive),
     param("bimetal.youngs_modulus", 1034, Some("Pa"), "Young's modulus E of the bimetal strip", |p| p.bimetal.youngs_modulus, |p, v| p.bimetal.youngs_modulus = v, Positive),
     param("bimetal.flat_temperature", 1035, Some("K"), "Temperature at which the strip is flat", |p| p.bimetal.flat_temperature, |p, v| p.bimetal.flat_temperature = v, Closed(173.15, 473.15)),
-    param("latch.release_force", 1040, Some("N"), "Bimetal push at which the mechanism releases the latch in quasi-static creep (a property of the mechanism model, used by the thermal calibration)", |p| p.latch_release_force, |p, v| p.latch_release_force = v, Positive),
-    param("latch.release_travel", 1041, Some("m"), "Travel of the bimetal tip from first touch of the trip bar to latch release (a property of the mechanism model, used by the thermal calibration)", |p| p.latch_release_travel, |p, v| p.latch_release_travel = v, Closed(0.0, 0.01)),
     param("magnet.turns", 1050, None, "Turns of the release winding (1: the busbar passes once)", |p| p.magnet.turns, |p, v| p.magnet.turns = v, Closed(1.0, 100.0)),
     param("magnet.pole_area", 1051, Some("m2"), "Area S of each pole face, Eq. (10)", |p| p.magnet.pole_area, |p, v| p.magnet.pole_area = v, Positive),
     param("magnet.iron_length", 1052, Some("m"), "Mean iron path length of core and armature", |p| p.magnet.iron_length, |p, v| p.magnet.iron_length = v, Positive),
@@ -347,6 +345,8 @@ pub static VARIABLES: &[Variable] = &[
     calculated("bimetal.length", 2006, Some("m"), "Free length l of the bimetal strip (geometry of the mechanism model)", |b| Real(b.params().bimetal.length)),
     calculated("armature.gap", 2007, Some("m"), "Each of the two armature air gaps at rest (geometry of the mechanism model)", |b| Real(b.params().armature_gap)),
     calculated("calibration.blow_open_current", 2008, Some("A"), "Current above which the electrodynamic force reaches half the closed contact force and the mechanism is integrated", |b| Real(b.blow_open_current())),
+    calculated("latch.release_force", 2009, Some("N"), "Bimetal push on the trip bar at which the latch releases in quasi-static creep (measured on the mechanism: the limit point of the latched creep path)", |b| Real(b.params().latch_release_force)),
+    calculated("latch.release_travel", 2010, Some("m"), "Travel of the bimetal tip from first touch of the trip bar to the latch release (measured with latch.release_force)", |b| Real(b.params().latch_release_travel)),
 ];
 
 fn saturating_i32(n: u64) -> i32 {
