@@ -52,10 +52,9 @@ breaker, after Xu et al. 2015 (rigid-flexible trip mechanism). The pole current 
 <li><b>Mechanism</b>: the planar trip mechanism of <code>resources/mccb.toml</code> (cradle, latch, toggle
 links, main shaft, moving contact arm, armature, bimetal; a multibody model file that can be edited or
 replaced) integrated by generalized-alpha with events for latch release, contact separation and the open
-stop. With <code>flexible = true</code> the bodies the file declares flexible are Craig-Bampton beams in a
-floating frame; the default <code>flexible = false</code> makes them rigid (the flexible arm fails in the
-integrator when a short circuit blows it open, in this version). The bimetal is a flexible cantilever
-in both cases.</li>
+stop. With <code>flexible = true</code>, the default, the bodies the file declares flexible (arm, links,
+cradle, latch) are Craig-Bampton beams in a floating frame; <code>flexible = false</code> makes them rigid
+(the paper's comparison). The bimetal is a flexible cantilever in both cases.</li>
 <li><b>Loads from the current</b>: the clapper armature's pull with a saturating iron circuit (Eq. (10))
 against its return spring, whose preload is calibrated from Ii; the Holm repulsion at the contact point
 with the mechanism's contact force (Eq. (15)); the loop force by Biot-Savart over the conductor path,
@@ -68,9 +67,10 @@ flows through the open pole. <code>voltage</code> and <code>resistance</code> fo
 <li><b>Modes</b>: while latched and closed with the loads below what moves anything, the mechanism is held
 in static equilibrium (re-solved while the bimetal pushes), so hour-long thermal runs take large steps;
 it is integrated in time from the instant the armature pull or the electrodynamic force exceeds its
-threshold. The thermal release acts when the bimetal's push reaches the push at which the mechanism
-releases in quasi-static creep (a property of the model); the latch then lets go and the opening is
-integrated.</li>
+threshold. The thermal release acts when the bimetal's push reaches the limit point of the latched
+creep path (with Coulomb friction on the latch face), which the breaker measures on its mechanism
+(<code>latch.release_force</code>, <code>latch.release_travel</code>); the latch then lets go and the
+opening is integrated.</li>
 </ul>
 <h2>Capabilities</h2>
 <ul><li>Co-Simulation, variable communication step size, first-order input derivative of
