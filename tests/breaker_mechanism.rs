@@ -74,6 +74,7 @@ struct Trip {
     latch_travel: f64,
     bimetal_travel: f64,
     wall_per_ms: f64,
+    latch_max: f64,
     steps: u64,
     rejected: u64,
     residual: f64,
@@ -125,6 +126,7 @@ fn trip(opts: &BuildOptions) -> Trip {
     let s0 = sys.contacts[c_latch].state(&sys.markers, &st0.q, &st0.v).s;
     let bim0 = sys.markers[bim_mark].eval(&st0.q, &st0.v).r;
     let arm_dof = sys.body_dof(sys.body_index("arm").unwrap());
+    let latch_dof = sys.body_dof(sys.body_index("latch").unwrap());
     let r_k = (sys.markers[k_mark].eval(&st0.q, &st0.v).r
         - sys.markers[sys.marker_index("ground/R").unwrap()].point)
         .norm();
@@ -137,6 +139,7 @@ fn trip(opts: &BuildOptions) -> Trip {
             let stop = integ.advance_to(&mut sys, target).unwrap();
             let st = integ.state();
             let th = relative_angle(&sys, &st.q, &st.v, "ground/R", "arm/hub") - th0;
+            out.latch_max = out.latch_max.max(st.q[latch_dof + 2]);
             if t_release.is_none() {
                 out.drift = out.drift.max(if st.t < T_TRIP { th.abs() } else { 0.0 });
                 let fb = sys.contact_force(c_bar, &st.q, &st.v, &st.topology);
@@ -283,6 +286,13 @@ fn mccb_trip_mechanism_opens_inside_the_design_ranges_flexible_and_rigid() {
         rig.drift,
         1.0,
         3,
+    );
+    row(
+        "largest latch lift, deg",
+        flex.latch_max,
+        rig.latch_max,
+        180.0 / std::f64::consts::PI,
+        2,
     );
     row(
         "latch release after the pull, ms",
@@ -443,6 +453,13 @@ fn mccb_trip_mechanism_opens_inside_the_design_ranges_flexible_and_rigid() {
             r.latch_travel
         );
         assert!(r.residual < 1e-8, "{name}: residual {}", r.residual);
+        // the latch's lift stop catches it at 12 deg (without it the blow through the trip bar flung
+        // the latch on: 19 deg here, 160 deg in the breaker at 1.2 Ii)
+        assert!(
+            r.latch_max.to_degrees() < 13.0,
+            "{name}: latch lift {} deg",
+            r.latch_max.to_degrees()
+        );
     }
     assert!(f_break > 0.1 && f_break < 5.0, "breakaway {f_break}");
     // paper Table 1: flexibility lowers the opening speed; it must come out of the physics. Compared
