@@ -251,7 +251,7 @@ impl std::fmt::Debug for Breaker {
 }
 
 /// Fraction of the magnetic threshold current at which the mechanism's dynamics start (the armature
-/// pull is then 0.9 of its preload).
+/// pull is then about 0.9 of its preload).
 const WAKE_MARGIN: f64 = 0.95;
 
 impl Breaker {
@@ -745,8 +745,8 @@ impl Breaker {
     }
 
     /// First time in [`t0`, `t1`] at which the current-driven loads exceed the mechanism's Static
-    /// thresholds, and which: the armature pull its calibrated preload (|i| reaches the magnetic
-    /// threshold; the pull is monotone in |i|), or the electrodynamic force its wake fraction of F_K.
+    /// thresholds, and which: |i| reaches [`WAKE_MARGIN`] of the magnetic threshold (the armature pull
+    /// is monotone in |i|), or the electrodynamic force its wake fraction of F_K.
     fn wake_time(&self, t0: f64, t1: f64, i0: f64, di: f64) -> Option<(f64, TripCause)> {
         // the dynamics start a little below the preload, so that the armature's rest stop still
         // carries a clear force there and its release is an event of the integration (at the
