@@ -19,7 +19,7 @@
 //!   stay below the loads that would move anything (the armature preload; half the contact force), that
 //!   equilibrium does not change and nothing is computed. Once the bimetal pushes, the mechanism
 //!   follows its path of latched static equilibria by continuation in the bimetal curvature
-//!   ([`Mechanism::creep`]; quasi-static creep of bimetal, trip bar and latch: their inertia is
+//!   (`Mechanism::creep`; quasi-static creep of bimetal, trip bar and latch: their inertia is
 //!   negligible against the thermal time scale of seconds), with the latch-face Coulomb friction at
 //!   impending slip. The path ends where T reaches the rounded edge of the latch face (located by
 //!   bisection in the curvature; [`LimitReason::EdgeReached`] says why the path is not followed into
@@ -457,7 +457,7 @@ pub enum MechEvent {
     ArmatureMoving(f64),
 }
 
-/// One static equilibrium of the latched creep path (see [`Mechanism::creep`]).
+/// One static equilibrium of the latched creep path (see `Mechanism::creep`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CreepPoint {
     /// Thermal curvature of the bimetal, 1/m.
@@ -1179,7 +1179,7 @@ impl Mechanism {
     /// deflection going linearly from `f0` to `f1` (m); `wake_at` is the first time in the interval at
     /// which the current-driven loads exceed the Static thresholds (the breaker locates it); the thermal
     /// release is found by the mechanism itself, as the limit point of its latched creep path
-    /// ([`Mechanism::creep`]) followed while the bimetal pushes the trip bar. Events go
+    /// (`Mechanism::creep`) followed while the bimetal pushes the trip bar. Events go
     /// to `events`; `pieces` receives (time, gap) at the end of every piece of the advance so that the
     /// arc can follow the gap.
     ///
