@@ -130,8 +130,8 @@ impl Default for Params {
             },
             // start values of the dial iteration in `Breaker::new` only (those of the earlier
             // quasi-static criterion), which replaces them with the values measured on the mechanism
-            // it builds (default mechanism: 6.2785 N after 0.4645 mm, tests/breaker_creep.rs); the
-            // FMI calculated parameters latch.release_force/travel report the measured values
+            // it builds (default flexible mechanism: 6.4289 N after 0.4650 mm, tests/breaker_creep.rs);
+            // the FMI calculated parameters latch.release_force/travel report the measured values
             latch_release_force: 3.19,
             latch_release_travel: 0.52e-3,
             // DESIGN 4.3: the paper's "considering structure flexibility" is the default.
