@@ -19,6 +19,9 @@ def test_flexible_mechanism_is_not_faster_than_the_rigid_one(openings, vrs, pack
     print(f"max contact speed flexible / rigid = {flex.max_speed:.4f} / {rigid.max_speed:.4f} m/s = {ratio:.4f} "
           f"(paper Table 1: 2.59 / 2.97 = {2.59 / 2.97:.4f}); full opening after release: rigid "
           f"{(rigid.full_open - rigid.trip_time) * 1e3:.3f} ms, flexible {(flex.full_open - flex.trip_time) * 1e3:.3f} ms")
+    # "not faster" within 2 %: the speed of K on the flexible arm carries its elastic vibration. Measured
+    # 1.0040, the same at solver.rtol 1e-7 (1.00399): physics, not integration error; the paper's 0.87
+    # is not reproduced (README, Known limits)
     assert ratio <= 1.02
     # the same trip: the release is magnetic in both and at the same instant (the mechanism does not
     # act back on the armature before the latch lets go)
