@@ -128,12 +128,14 @@ impl Default for Params {
                 youngs_modulus: 1.7e11,
                 flat_temperature: 293.15,
             },
-            // start values of the dial iteration in `Breaker::new` only (those of the earlier
-            // quasi-static criterion), which replaces them with the values measured on the mechanism
-            // it builds (default flexible mechanism: 6.4289 N after 0.4650 mm, tests/breaker_creep.rs);
-            // the FMI calculated parameters latch.release_force/travel report the measured values
-            latch_release_force: 3.19,
-            latch_release_travel: 0.52e-3,
+            // start values of the dial iteration in `Breaker::new` only, which replaces them with the
+            // values measured on the mechanism it builds; these are the default flexible mechanism's
+            // (6.4289 N after 0.4650 mm, tests/breaker_creep.rs), so that its iteration ends after one
+            // measurement (the earlier 3.19 N / 0.52 mm needed two: 0.23 s against 0.12 s, the same
+            // dial to 0.1 nm). The FMI calculated parameters latch.release_force/travel report the
+            // measured values.
+            latch_release_force: 6.4289,
+            latch_release_travel: 0.4650e-3,
             // DESIGN 4.3: the paper's "considering structure flexibility" is the default.
             flexible: true,
             flex_modes: 4,
