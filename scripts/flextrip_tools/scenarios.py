@@ -93,6 +93,20 @@ class Opening:
         return float(np.max(np.abs(self.y["contact.velocity"][self.after_release()])))
 
     @property
+    def reached_open(self) -> float:
+        """First point after release at which the contact angle reaches 99 % of its largest value of
+        the run (the arm's first arrival at its open stop, or at its turning point if it never gets
+        there), s; NaN before a release."""
+        w = self.after_release()
+        if not w.any():
+            return math.nan
+        a = self.y["contact.angle"]
+        top = float(np.max(a[w]))
+        if top <= 0.0:
+            return math.nan
+        return float(self.t[np.argmax(w & (a >= 0.99 * top))])
+
+    @property
     def settled(self) -> float:
         """Spread of the angle over the last 2 ms of the run relative to its final value (how final the
         final value is)."""
@@ -145,6 +159,58 @@ def instantaneous_opening(pkg, flexible: bool | None = None, multiple: float = 1
                  arc=np.array(arc) if has_arc else None)
     b.close()
     if pkg.has("contact.angle", "contact.gap", "contact.force") and not math.isnan(op.trip_time):
+        find_instants(op)
+    return op
+
+
+def _record(b, names, has_arc, rows, ts, arc) -> None:
+    ts.append(b.t)
+    rows.append(b.get(*names))
+    if has_arc:
+        arc.append(b.get_bool("arc.active"))
+
+
+def thermal_opening(pkg, flexible: bool | None = None, multiple: float = 3.0, coarse: float = 0.01,
+                    h: float = 1e-5, before: float = 0.05, after_release: float = 15e-3,
+                    t_max: float = 7200.0, params: dict | None = None, label: str | None = None) -> Opening:
+    """A thermal trip at `multiple` x Ir DC from cold, recorded at steps h around the release: a first
+    instance at `coarse` steps finds the trip time, a second one runs to `before` s ahead of it at the
+    coarse steps and on at h until `after_release` s past its own release (the mechanism opens inside
+    one coarse step, so the first run cannot show it)."""
+    p = dict(params or {})
+    if flexible is not None:
+        p["flexible"] = flexible
+    label = label or ("default" if flexible is None else "flexible" if flexible else "rigid")
+    b = pkg.instance(f"thermal-{label}", p)
+    ir = b.get("rated_current")[0] * b.get("setting.thermal")[0]
+    while b.t < t_max and not b.tripped():
+        b.step(multiple * ir, coarse)
+    if not b.tripped():
+        b.close()
+        raise RuntimeError(f"{multiple} x Ir did not trip within {t_max} s")
+    t_first = b.trip_time()
+    b.close()
+    b = pkg.instance(f"thermal-{label}", p)
+    names = [n for n in OPENING if pkg.has(n)]
+    has_arc = pkg.has("arc.active")
+    rows, ts, arc = [], [], []
+    while b.t < t_first - before - 0.5 * coarse:
+        b.step(multiple * ir, min(coarse, t_first - before - b.t))
+        if b.tripped():
+            b.close()
+            raise RuntimeError(f"the second run tripped at {b.t} s, before the window at {t_first - before} s")
+    end = t_max
+    while b.t < end - 1e-9 * h:
+        b.step(multiple * ir, h, 0.0)
+        _record(b, names, has_arc, rows, ts, arc)
+        if end == t_max and b.tripped():
+            end = b.trip_time() + after_release
+    arr = np.array(rows)
+    op = Opening(label=label, h=h, t=np.array(ts), y={n: arr[:, k] for k, n in enumerate(names)},
+                 trip_time=b.trip_time(), trip_cause=b.get_int("trip.cause"),
+                 arc=np.array(arc) if has_arc else None)
+    b.close()
+    if pkg.has("contact.angle", "contact.gap", "contact.force"):
         find_instants(op)
     return op
 

@@ -43,3 +43,47 @@ def test_tip_deflection_is_zero_rigid_and_non_zero_flexible(openings, vrs, packa
                      "coupling): the contact arm cannot bend")
     # the arm bends under the opening accelerations: a deflection well above round-off (1 nm)
     assert df[w].max() > 1e-9
+
+
+def test_thermal_opening_flexible_and_rigid_agree(package, vrs):
+    """On the thermal path the released cradle turns onto its trip stop and drives the toggle through
+    its dead centre: the opening is a driven motion, and the beams' flexibility must neither speed it
+    up nor change it by more than a few steps. (The magnetic path of the test above is not driven
+    that way: README, Known limits; `scripts/flex_sensitivity.py` shows both per body.)"""
+    require(vrs, "flexible", "contact.angle", "contact.gap", "contact.force")
+    rigid = scenarios.thermal_opening(package, False)
+    flex = scenarios.thermal_opening(package, True)
+    h = rigid.h
+    for op in (rigid, flex):
+        print(f"\n3 Ir thermal, {op.label}: release {op.trip_time:.6f} s (cause {op.trip_cause}), separation "
+              f"+{(op.separation - op.trip_time) * 1e3:.3f} ms, open stop reached "
+              f"+{(op.reached_open - op.trip_time) * 1e3:.3f} ms, max contact speed {op.max_speed:.3f} m/s")
+    assert rigid.trip_cause == flex.trip_cause == 2
+    sep_r, sep_f = rigid.separation - rigid.trip_time, flex.separation - flex.trip_time
+    open_r, open_f = rigid.reached_open - rigid.trip_time, flex.reached_open - flex.trip_time
+    # not faster: at most two steps earlier (the instants are found on the 10 us grid)
+    assert sep_f >= sep_r - 2 * h
+    assert open_f >= open_r - 2 * h
+    # and not a different opening: within 5 % of the rigid times
+    assert abs(sep_f - sep_r) <= 0.05 * sep_r
+    assert abs(open_f - open_r) <= 0.05 * open_r
+    assert flex.max_speed <= 1.02 * rigid.max_speed
+
+
+def test_model_file_variant_switches_only_the_named_bodies(fmu_path, package):
+    from flextrip_tools.variants import discard, flexible_bodies, only_flexible
+
+    all_flex = flexible_bodies(package)
+    print(f"\nflexible bodies of the packaged model file: {', '.join(all_flex)}")
+    assert "arm" in all_flex and "bimetal" in all_flex
+    pkg = only_flexible(fmu_path, {"arm"})
+    try:
+        assert flexible_bodies(pkg) == ["arm", "bimetal"]
+        # the variant instantiates like the original (its model file is read at instantiation)
+        b = pkg.instance("variant")
+        assert b.get("contact.force")[0] > 0.0
+        b.close()
+    finally:
+        discard(pkg)
+    with pytest.raises(ValueError, match="no flexible body no_such_body"):
+        only_flexible(fmu_path, {"no_such_body"})
