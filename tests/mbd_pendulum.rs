@@ -102,3 +102,42 @@ fn pendulum_energy_drift_over_100_periods_is_below_1e_6_with_rho_inf_1() {
     assert!(drift < 1e-6);
     assert!(st.stats.max_constraint_residual < 1e-10);
 }
+
+#[test]
+fn constant_step_recovers_its_size_after_a_newton_failure() {
+    // two Newton corrections per attempt at T/20: some steps fail and are cut by 4; the constant-step
+    // mode must double the step back to h_init afterwards (it used to keep the cut step for the rest
+    // of the run: 4.7 ms instead of 75 us per 10 us doStep of the breaker in that mode)
+    let h = exact_period() / 20.0;
+    let settings = Settings {
+        error_control: false,
+        h_init: h,
+        h_max: h,
+        max_newton: 2,
+        ..Settings::default()
+    };
+    let mut model = common::model("pendulum");
+    model.switches.clear();
+    let mut sys = model.build().unwrap();
+    let mut integ = Integrator::new(&mut sys, settings).unwrap();
+    let (mut recovered, mut first_cut) = (false, None);
+    for k in 1..=80 {
+        integ.advance_to(&mut sys, h * f64::from(k)).unwrap();
+        let st = integ.state();
+        if st.stats.rejected_steps > 0 {
+            first_cut.get_or_insert(k);
+            recovered |= (st.h - h).abs() <= 1e-12 * h;
+        }
+    }
+    let st = integ.state();
+    println!(
+        "h_init = T/20, 2 Newton corrections: {} accepted, {} rejected steps over 4 periods; first cut \
+         before t = {:?} h_init; proposal back at h_init afterwards: {recovered}",
+        st.stats.steps, st.stats.rejected_steps, first_cut
+    );
+    assert!(
+        first_cut.is_some(),
+        "no Newton failure: the test does not test the recovery"
+    );
+    assert!(recovered);
+}

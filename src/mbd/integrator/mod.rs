@@ -334,6 +334,10 @@ impl Integrator {
                 } else {
                     hn
                 };
+            } else {
+                // constant step: after a cut for a Newton failure, back towards h_init by doubling
+                // (without this the cut step was kept for the rest of the run)
+                self.state.h = (proposal * 2.0).min(self.settings.h_init.min(self.settings.h_max));
             }
             if landing {
                 self.state.t = t_end;

@@ -50,7 +50,8 @@ pub struct Settings {
     /// Rebuild the reused matrix when the step size differs from the one it was built with by more
     /// than this factor, default 3.
     pub jacobian_h_ratio: f64,
-    /// Use the local error estimate to adapt the step (false: constant step `h_init`), default true.
+    /// Use the local error estimate to adapt the step (false: constant step `h_init`, cut by 4 when
+    /// Newton fails and doubled back to `h_init` after each accepted step), default true.
     pub error_control: bool,
     /// After every accepted step, project the velocities onto the velocity constraints
     /// Psi_q v + Psi_t = 0 (mass-weighted; one extra factorization per step), default false.
