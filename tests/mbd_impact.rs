@@ -74,3 +74,52 @@ fn compliant_contact_begins_at_the_analytic_time_and_rebounds_near_the_restituti
     assert!((events[0].1 + v1).abs() < 1e-8 * v1);
     assert!((ratio - E).abs() < 0.05 * E, "{ratio}");
 }
+
+/// A plastic impact (restitution 0) makes the stop active; when the applied forces already pull the
+/// body off the stop at that instant, the multiplier of the new active row pulls from the start and
+/// its lift-off event (a sign change of -lambda) can never fire. The integrator must release the stop
+/// at the event. Here an upward force of 20 N (against m g = 9.81 N) is ramped in over the last 11 ms
+/// before the landing: the ball hits at about 4.3 m/s, the stop catches it, and it must then rise
+/// with the net 10.19 m/s^2. Without the release it stayed glued to the floor at y = 0.
+#[test]
+fn a_stop_caught_by_a_plastic_impact_lets_go_when_the_forces_pull_it_off() {
+    use flextrip::math::Vec2;
+    use flextrip::mbd::{ForceElement, Profile};
+    let model = common::model("falling_stop");
+    let mut sys = model.build().unwrap();
+    sys.stops[0].restitution = 0.0;
+    let ball = sys.marker_index("ball/P").unwrap();
+    sys.add_force(ForceElement::PointForce {
+        marker: ball,
+        direction: Vec2::new(0.0, 1.0),
+        body_frame: false,
+        profile: Profile::Table {
+            t: vec![0.0, 0.44, 0.45],
+            value: vec![0.0, 0.0, 20.0],
+        },
+    });
+    let k = sys.constraint_index("floor").unwrap();
+    let mut integ = Integrator::new(&mut sys, model.settings.clone()).unwrap();
+    let mut impact = None;
+    loop {
+        match integ.advance_to(&mut sys, 0.6).unwrap() {
+            Stop::Event { t, .. } if impact.is_none() => impact = Some(t),
+            Stop::Event { .. } => {}
+            Stop::Reached { .. } => break,
+        }
+    }
+    let t1 = impact.expect("the ball reaches the floor");
+    let st = integ.state();
+    // after the catch the ball starts from rest on the floor with a = 20 / 1 - 9.81 m/s^2 up
+    let up = 0.5 * (20.0 - G) * (0.6 - t1) * (0.6 - t1);
+    println!(
+        "landing at {t1:.6} s; at 0.6 s y = {:.6} m (free rise from rest: {up:.6} m), stop active: {}",
+        st.q[1], st.topology.active[k]
+    );
+    assert!(!st.topology.active[k], "the stop still holds the ball");
+    assert!(
+        (st.q[1] - up).abs() < 1e-6,
+        "y = {} m, expected {up} m",
+        st.q[1]
+    );
+}

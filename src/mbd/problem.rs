@@ -156,4 +156,12 @@ pub trait MbsProblem {
         lambda: &[f64],
         topo: &mut Topology,
     ) -> EventResponse;
+    /// After an event, with the consistent multipliers `lambda` of the new state: release the active
+    /// unilateral constraints whose multiplier pulls (a stop made active by a slow impact, or kept
+    /// active through a topology change, while the forces already draw the bodies apart; its
+    /// lift-off event cannot fire, since its function starts on the far side). Returns the indices of
+    /// the events of the released constraints; the default has no unilateral constraints.
+    fn release_pulling(&mut self, _lambda: &[f64], _topo: &mut Topology) -> Vec<usize> {
+        Vec::new()
+    }
 }

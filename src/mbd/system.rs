@@ -876,4 +876,19 @@ impl MbsProblem for System {
             }
         }
     }
+
+    fn release_pulling(&mut self, lambda: &[f64], topo: &mut Topology) -> Vec<usize> {
+        let mut out = Vec::new();
+        for (i, src) in self.events.iter().enumerate() {
+            if let EventSource::Stop(s) = *src {
+                let k = self.stops[s].constraint;
+                // the stop's lift-off function is -lambda: it presses while lambda < 0
+                if topo.active[k] && lambda[self.row_start[k]] > 0.0 {
+                    topo.active[k] = false;
+                    out.push(i);
+                }
+            }
+        }
+        out
+    }
 }

@@ -427,6 +427,17 @@ impl Integrator {
             // forces may jump (a latch face ends): consistent accelerations and a~ = a
             consistent::solve_accelerations(p, &mut self.state, &mut self.ws)?;
         }
+        // a stop the event left active (or made active) although its multiplier now pulls is
+        // released here: its lift-off function already starts past zero and would never fire
+        let mut released = Vec::new();
+        for _ in 0..=ne {
+            let r = p.release_pulling(&self.state.lambda, &mut self.state.topology);
+            if r.is_empty() {
+                break;
+            }
+            self.make_consistent(p, None, true)?;
+            released.extend(r);
+        }
         self.eval_events(p);
         for k in 0..ne {
             let old = self.state.event_sign[k];
@@ -443,6 +454,12 @@ impl Integrator {
             // moves back; its sign is taken from the next accepted step (a rebound and a new approach
             // within one step would otherwise be missed)
             self.state.event_sign[i] = 0;
+        }
+        for &k in &released {
+            // the gap of a released stop sits at the round-off level: its sign comes from the next
+            // accepted step
+            self.state.event_sign[k] = 0;
+            self.state.stats.events += 1;
         }
         // restart: forces, accelerations or the topology may jump at an event, so the step history
         // is void and the step starts small again (at most h_init); it grows back from there
