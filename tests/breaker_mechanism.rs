@@ -159,13 +159,15 @@ fn trip(opts: &BuildOptions) -> Trip {
             }
             if let Stop::Event { t, index } = stop {
                 match sys.event_sources()[index] {
-                    EventSource::FaceEnd(c) | EventSource::ContactGap(c)
+                    EventSource::FaceEnd(c)
+                    | EventSource::FaceStart(c)
+                    | EventSource::ContactGap(c)
                         if c == c_latch && t_release.is_none() && t > T_TRIP =>
                     {
                         t_release = Some(t);
                         wall = Some(Instant::now());
                         out.latch_travel =
-                            sys.contacts[c_latch].state(&sys.markers, &st.q, &st.v).s - s0;
+                            (sys.contacts[c_latch].state(&sys.markers, &st.q, &st.v).s - s0).abs();
                         out.bimetal_travel =
                             (sys.markers[bim_mark].eval(&st.q, &st.v).r - bim0).norm();
                     }

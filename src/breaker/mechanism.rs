@@ -156,6 +156,9 @@ struct Parts {
     k_marker: usize,
     contact_k: usize,
     latch_face: usize,
+    /// Direction along the latch face in which T slides off it: +1 when the release end is the face's
+    /// s_max, -1 when it is s_min (the nearer end to T in the closed state).
+    latch_dir: f64,
     pole: usize,
     core: usize,
     bimetal_dof: usize,
@@ -259,13 +262,30 @@ fn contact_force(sys: &System, c: usize, q: &[f64], v: &[f64]) -> f64 {
     }
 }
 
-/// Adds the Coulomb friction of the latch face at impending slip of T towards the face end into `f`:
-/// mu F_n along the face tangent, on the cradle at T against the slip and on the latch at its face
-/// marker (a force along the face line has the same moment about any point of that line), with F_n the
+/// Adds a point force `force` (N, world) acting at world point `p` on the body of marker `m` (the
+/// point moves with the marker's frame, on a flexible body with its FE node) to the generalized forces.
+fn add_force_at(sys: &System, m: usize, q: &[f64], v: &[f64], p: Vec2, force: Vec2, f: &mut [f64]) {
+    let mk = &sys.markers[m];
+    let Some(d) = mk.dof() else { return };
+    let ms = mk.eval(q, v);
+    let offset = p - ms.r;
+    f[d] += force.x;
+    f[d + 1] += force.y;
+    let moment = cross(ms.w + offset, force);
+    f[d + 2] += moment;
+    for j in 0..mk.modes() {
+        let c = mk.modal_column(&ms, j);
+        f[d + 3 + j] += c[0] * force.x + c[1] * force.y + c[2] * moment;
+    }
+}
+
+/// Adds the Coulomb friction of the latch face at impending slip of T towards the face's release end
+/// (`dir` of [`Parts::latch_dir`]) into `f`: mu F_n along the face tangent, on the cradle at T against
+/// the slip and on the latch at the contact point T, with F_n the
 /// elastic normal force scaled by the face edge ramp, as in [`crate::mbd::Contact::add`] at a saturated
 /// tanh (the engine regularizes the friction with tanh(v_t / v_reg), v_reg = 1 mm/s, so that at the
 /// creep speeds of a thermal release, micrometres per second, it would carry almost none of it).
-fn add_latch_friction(sys: &System, c: usize, q: &[f64], f: &mut [f64]) {
+fn add_latch_friction(sys: &System, c: usize, dir: f64, q: &[f64], f: &mut [f64]) {
     let ct = &sys.contacts[c];
     if ct.friction <= 0.0 {
         return;
@@ -277,9 +297,10 @@ fn add_latch_friction(sys: &System, c: usize, q: &[f64], f: &mut [f64]) {
     if delta <= 0.0 || w == 0.0 {
         return;
     }
-    let ft = ct.friction * w * ct.stiffness * delta.powf(ct.exponent);
+    let ft = dir * ct.friction * w * ct.stiffness * delta.powf(ct.exponent);
+    let p = sys.markers[ct.mj].eval(q, &zero).r;
     add_point_force(sys, ct.mj, q, &zero, st.t * (-ft), f);
-    add_point_force(sys, ct.mi, q, &zero, st.t * ft, f);
+    add_force_at(sys, ct.mi, q, &zero, p, st.t * ft, f);
 }
 
 impl Loads {
@@ -329,7 +350,7 @@ impl Loads {
             }
         }
         if dr.slip {
-            add_latch_friction(sys, ix.latch_face, q, f);
+            add_latch_friction(sys, ix.latch_face, ix.latch_dir, q, f);
         }
         // thermal curvature of the bimetal
         if dr.kappa != 0.0 {
@@ -400,9 +421,9 @@ impl MbsProblem for Driven<'_> {
                 fp.iter_mut().for_each(|x| *x = 0.0);
                 fm.iter_mut().for_each(|x| *x = 0.0);
                 qe[col] = q[col] + h;
-                add_latch_friction(self.sys, c_latch, &qe, &mut fp);
+                add_latch_friction(self.sys, c_latch, self.ix.latch_dir, &qe, &mut fp);
                 qe[col] = q[col] - h;
-                add_latch_friction(self.sys, c_latch, &qe, &mut fm);
+                add_latch_friction(self.sys, c_latch, self.ix.latch_dir, &qe, &mut fm);
                 qe[col] = q[col];
                 for row in 0..n {
                     k[row * n + col] -= (fp[row] - fm[row]) / (2.0 * h);
@@ -438,6 +459,9 @@ impl MbsProblem for Driven<'_> {
     ) -> EventResponse {
         self.sys.handle_event(i, t, q, v, lambda, topo)
     }
+    fn release_pulling(&mut self, lambda: &[f64], topo: &mut Topology) -> Vec<usize> {
+        self.sys.release_pulling(lambda, topo)
+    }
 }
 
 /// Something the mechanism did inside an advance (breaker time, s).
@@ -470,7 +494,8 @@ pub struct CreepPoint {
     pub bar_latch: f64,
     /// Normal force of the latch face on T (with the edge ramp), N.
     pub latch_force: f64,
-    /// Position s of T on the latch face, m (the face ends at the face end of the model file).
+    /// Position of T on the latch face, m, counted towards its release end (the face coordinate s,
+    /// with its sign reversed when T slides off at the model file's s_min instead of s_max).
     pub latch_s: f64,
     /// Penetration of T into the latch face, m.
     pub latch_penetration: f64,
@@ -685,13 +710,24 @@ impl Mechanism {
         let arm = body("arm")?;
         let bimetal = body("bimetal")?;
         let modes = |b: usize| sys.flex_part(b).map_or(0, |p| p.reduced.mode_count());
+        let latch_face = contact("latch_face")?;
+        let latch_dir = {
+            let face = &sys.contacts[latch_face];
+            let zero = vec![0.0; sys.q0.len()];
+            let s0 = face.state(&sys.markers, &sys.q0, &zero).s;
+            match face.face {
+                Some((a, b)) if s0 - a < b - s0 => -1.0,
+                _ => 1.0,
+            }
+        };
         let ix = Parts {
             arm,
             arm_dof: sys.body_dof(arm),
             arm_modes: modes(arm),
             k_marker: marker("arm/K")?,
             contact_k: contact("contact_K")?,
-            latch_face: contact("latch_face")?,
+            latch_face,
+            latch_dir,
             pole: marker("armature/pole")?,
             core: marker("ground/core")?,
             bimetal_dof: sys.body_dof(bimetal),
@@ -1360,7 +1396,7 @@ impl Mechanism {
                 .position(|c| c.name == "bar_latch")
                 .map_or(0.0, |c| contact_force(sys, c, q, &zero)),
             latch_force: face.force_at(&sys.markers, q, &zero, 1.0),
-            latch_s: st.s,
+            latch_s: ix.latch_dir * st.s,
             latch_penetration: (-st.gap.value).max(0.0),
         }
     }
@@ -1389,7 +1425,14 @@ impl Mechanism {
                     .value
                     < 0.0;
                 let face = &self.sys.contacts[self.ix.latch_face];
-                let edge_start = face.face.map_or(f64::INFINITY, |(_, b)| b - face.edge);
+                let dir = self.ix.latch_dir;
+                let edge_start = face.face.map_or(f64::INFINITY, |(a, b)| {
+                    if dir > 0.0 {
+                        b - face.edge
+                    } else {
+                        -a - face.edge
+                    }
+                });
                 if after.latch_force <= 0.0 || !stops_kept || !closed {
                     Err(LimitReason::Unlatched)
                 } else if after.latch_s >= edge_start && !self.follow_edge {

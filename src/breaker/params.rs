@@ -130,12 +130,13 @@ impl Default for Params {
             },
             // start values of the dial iteration in `Breaker::new` only, which replaces them with the
             // values measured on the mechanism it builds; these are the default flexible mechanism's
-            // (6.4289 N after 0.4650 mm, tests/breaker_creep.rs), so that its iteration ends after one
+            // (5.4212 N after 0.4630 mm with the arc latch face, tests/breaker_creep.rs; 6.4289 N after
+            // 0.4650 mm with the straight face before), so that its iteration ends after one
             // measurement (the earlier 3.19 N / 0.52 mm needed two: 0.23 s against 0.12 s, the same
             // dial to 0.1 nm). The FMI calculated parameters latch.release_force/travel report the
             // measured values.
-            latch_release_force: 6.4289,
-            latch_release_travel: 0.4650e-3,
+            latch_release_force: 5.4212,
+            latch_release_travel: 0.4630e-3,
             // DESIGN 4.3: the paper's "considering structure flexibility" is the default.
             flexible: true,
             flex_modes: 4,

@@ -80,13 +80,12 @@ opening is integrated.</li>
 <li>No Model Exchange; several instances per process</li></ul>
 <h2>Known limits</h2>
 <ul><li>Not real time: a 10 us step while the mechanism moves takes about 0.1-0.3 ms (flexible).</li>
-<li>Flexible against rigid: on the thermal path both open alike (within one 10 us step); after a
-magnetic release the flexible mechanism opens about 0.46 ms earlier, because the released cradle is
-cammed onto its reset-side stop and the toggle then collapses as an escape from a near-equilibrium,
-whose duration depends on the size of the initial disturbance (the links' elastic modes supply a
-larger one). The paper's slower flexible opening is not reproduced.</li>
-<li>After a thermal release the toggle collapses along a branch in which the main spring reaches its
-free length; the arm settles at about 31 deg (gap 9.4 mm) instead of on its 40 deg open stop.</li></ul>
+<li>Flexible against rigid: after a magnetic (1.2 Ii) and after a thermal (3 Ir) release both open
+alike, within one 10 us step, with a maximum contact speed of 0.999 x rigid; the paper's clearly slower
+flexible opening (0.87 x) is not reproduced: the beams are stiff against the loads of the
+opening.</li>
+<li>After the release the toggle collapses along a branch in which the main spring reaches its free
+length; the arm rebounds from its 40 deg open stop and ends between about 34 and 40 deg.</li></ul>
 <h2>Log categories</h2><ul>{cats}</ul>
 <h2>Variables</h2>
 <table><tr><th>name</th><th>vr</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>meaning</th></tr>

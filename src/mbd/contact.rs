@@ -61,7 +61,8 @@ pub struct Contact {
     pub friction: f64,
     /// Regularization speed v_reg of the friction law, m/s (typ. 1e-3).
     pub friction_speed: f64,
-    /// Latch face: the contact acts only while the tangential coordinate s = u_i . (r_j - r_i) is in
+    /// Latch face: the contact acts only while the tangential coordinate s of [`ContactState::s`]
+    /// (on a line s = u_i . (r_j - r_i); on a circle the arc length from marker i's x axis) is in
     /// [s_min, s_max], m; `None` for an unbounded surface.
     pub face: Option<(f64, f64)>,
     /// Edge length of a latch face, m (0 = sharp edge): within `edge` of either face end the
@@ -76,7 +77,8 @@ pub struct Contact {
 pub struct ContactState {
     /// Gap g (m, negative when penetrating) with local gradient and Hessian.
     pub gap: Local,
-    /// Tangential coordinate s along the surface, m (latch faces).
+    /// Tangential coordinate s along the surface, m (latch faces): on a line the distance along
+    /// its axis from marker i, on a circle the arc length counter-clockwise from marker i's x axis.
     pub s: f64,
     /// Unit normal pushing the point away from the surface (world).
     pub n: Vec2,
@@ -124,7 +126,10 @@ impl Contact {
             }
             Surface::Circle { radius, inside } => {
                 let (mut l, n) = pair::distance(&si, &sj, 0.0);
-                let s = n.y.atan2(n.x) - si.phi;
+                // arc length from the marker's x axis, counter-clockwise, the angle in (-pi, pi]
+                let (sn, cs) = si.phi.sin_cos();
+                let u = Vec2::new(cs, sn);
+                let s = radius * cross(u, n).atan2(u.dot(&n));
                 if inside {
                     l.value = radius - self.point_radius - l.value;
                     l.grad.iter_mut().for_each(|g| *g = -*g);

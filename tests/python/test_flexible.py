@@ -19,10 +19,21 @@ def test_flexible_mechanism_is_not_faster_than_the_rigid_one(openings, vrs, pack
     print(f"max contact speed flexible / rigid = {flex.max_speed:.4f} / {rigid.max_speed:.4f} m/s = {ratio:.4f} "
           f"(paper Table 1: 2.59 / 2.97 = {2.59 / 2.97:.4f}); full opening after release: rigid "
           f"{(rigid.full_open - rigid.trip_time) * 1e3:.3f} ms, flexible {(flex.full_open - flex.trip_time) * 1e3:.3f} ms")
-    # "not faster" within 2 %: the speed of K on the flexible arm carries its elastic vibration. Measured
-    # 1.0040, the same at solver.rtol 1e-7 (1.00399): physics, not integration error; the paper's 0.87
-    # is not reproduced (README, Known limits)
-    assert ratio <= 1.02
+    # "not faster" within 0.5 %: the speed of K on the flexible arm carries its elastic vibration.
+    # Measured 0.9989 with the arc latch face (1.0040 with the straight face, whose cam made the
+    # magnetic path an escape from a near-equilibrium); the paper's 0.87 is not reproduced (README,
+    # Known limits)
+    assert ratio <= 1.005
+    # nor earlier: contact separation and the arrival at the open stop at most two 10 us steps before
+    # the rigid mechanism's (measured: separation 1.121 against 1.131 ms, open stop 4.731 against
+    # 4.721 ms after the release)
+    h = rigid.h
+    sep_r, sep_f = rigid.separation - rigid.trip_time, flex.separation - flex.trip_time
+    open_r, open_f = rigid.reached_open - rigid.trip_time, flex.reached_open - flex.trip_time
+    print(f"separation after release: rigid {sep_r * 1e3:.3f} ms, flexible {sep_f * 1e3:.3f} ms; open stop "
+          f"reached: rigid {open_r * 1e3:.3f} ms, flexible {open_f * 1e3:.3f} ms")
+    assert sep_f >= sep_r - 2 * h
+    assert open_f >= open_r - 2 * h
     # the same trip: the release is magnetic in both and at the same instant (the mechanism does not
     # act back on the armature before the latch lets go)
     assert rigid.trip_cause == flex.trip_cause == 1
@@ -46,10 +57,10 @@ def test_tip_deflection_is_zero_rigid_and_non_zero_flexible(openings, vrs, packa
 
 
 def test_thermal_opening_flexible_and_rigid_agree(package, vrs):
-    """On the thermal path the released cradle turns onto its trip stop and drives the toggle through
-    its dead centre: the opening is a driven motion, and the beams' flexibility must neither speed it
-    up nor change it by more than a few steps. (The magnetic path of the test above is not driven
-    that way: README, Known limits; `scripts/flex_sensitivity.py` shows both per body.)"""
+    """On the thermal path, as on the magnetic one of the test above, the released cradle turns onto
+    its trip stop and drives the toggle through its dead centre: the opening is a driven motion, and
+    the beams' flexibility must neither speed it up nor change it by more than a few steps
+    (`scripts/flex_sensitivity.py` shows both paths per body)."""
     require(vrs, "flexible", "contact.angle", "contact.gap", "contact.force")
     rigid = scenarios.thermal_opening(package, False)
     flex = scenarios.thermal_opening(package, True)
