@@ -678,6 +678,26 @@ impl MbsProblem for System {
         }
     }
 
+    /// Body by body: the mass matrix is block diagonal (3 x 3 diagonal for a rigid body, the
+    /// (3 + k) x (3 + k) block of the floating frame for a flexible one).
+    fn mass_times(&self, q: &[f64], a: &[f64], out: &mut [f64]) {
+        for (k, b) in self.bodies.iter().enumerate() {
+            let i = self.body_dofs[k];
+            if let Some(p) = self.flex_part(k) {
+                let nb = 3 + p.modes();
+                let mut w = p.work.borrow_mut();
+                p.reduced.mass_matrix(q[i + 2], &q[i + 3..i + nb], &mut w.m);
+                for r in 0..nb {
+                    out[i + r] = (0..nb).map(|c| w.m[(r, c)] * a[i + c]).sum();
+                }
+                continue;
+            }
+            out[i] = b.mass * a[i];
+            out[i + 1] = b.mass * a[i + 1];
+            out[i + 2] = b.inertia * a[i + 2];
+        }
+    }
+
     fn forces(&mut self, t: f64, q: &[f64], v: &[f64], topo: &Topology, f: &mut [f64]) {
         f.iter_mut().for_each(|x| *x = 0.0);
         for (k, b) in self.bodies.iter().enumerate() {
@@ -754,15 +774,36 @@ impl MbsProblem for System {
         out: &mut ConstraintEval,
     ) {
         let n = self.n_q();
-        out.jac.iter_mut().for_each(|x| *x = 0.0);
+        // a row writes only the columns of the bodies of its two markers, and its Hessian only
+        // their blocks: those are zeroed, the rest of the buffers stays zero from
+        // `ConstraintEval::new` (zeroing the dense n_q x n_q Hessian cost more than filling it)
+        let dofs = |mk: usize| {
+            let m = &self.markers[mk];
+            m.body.map(|_| m.first_dof..m.first_dof + 3 + m.modes())
+        };
         if lambda.is_some() {
-            out.hess_lambda.iter_mut().for_each(|x| *x = 0.0);
+            for c in &self.constraints {
+                let pair = [dofs(c.mi), dofs(c.mj)];
+                for ra in pair.iter().flatten() {
+                    for rb in pair.iter().flatten() {
+                        for r in ra.clone() {
+                            out.hess_lambda[r * n + rb.start..r * n + rb.end].fill(0.0);
+                        }
+                    }
+                }
+            }
         }
         let mut rows = [Row::default(); 3];
         for (k, c) in self.constraints.iter().enumerate() {
             let r0 = self.row_start[k];
             let nr = c.rows();
             let on = topo.active[k];
+            let pair = [dofs(c.mi), dofs(c.mj)];
+            for r in r0..r0 + nr {
+                for cols in pair.iter().flatten() {
+                    out.jac[r * n + cols.start..r * n + cols.end].fill(0.0);
+                }
+            }
             let pm = PairMap::at(&self.markers[c.mi], &self.markers[c.mj], q, v);
             let (si, sj) = pm.states();
             c.eval_states(si, sj, t, &mut rows[..nr]);
@@ -819,7 +860,12 @@ impl MbsProblem for System {
                 if rate < 0.0 {
                     topo.impact_speed[c] = -rate;
                 }
-                EventResponse::default()
+                // k delta^e with e >= 1 starts from zero with a bounded slope; the damping factor
+                // that changes with the impact speed multiplies it
+                EventResponse {
+                    smooth: ct.exponent >= 1.0,
+                    ..EventResponse::default()
+                }
             }
             EventSource::FaceStart(_) | EventSource::FaceEnd(_) => EventResponse::default(),
             EventSource::Stop(s) => {
@@ -831,6 +877,7 @@ impl MbsProblem for System {
                         topology_changed: true,
                         impact: None,
                         rearm: false,
+                        smooth: false,
                     };
                 }
                 let mut rows = [Row::default(); 1];
@@ -849,6 +896,7 @@ impl MbsProblem for System {
                         topology_changed: true,
                         impact: None,
                         rearm: false,
+                        smooth: false,
                     }
                 } else {
                     // after the jump the gap opens at `rebound` >= rest_speed > 0: its function is
@@ -857,6 +905,7 @@ impl MbsProblem for System {
                         topology_changed: false,
                         impact: Some((self.row_start[k], rebound)),
                         rearm: true,
+                        smooth: false,
                     }
                 }
             }
@@ -872,6 +921,7 @@ impl MbsProblem for System {
                     topology_changed: !(sw.activate.is_empty() && sw.deactivate.is_empty()),
                     impact: None,
                     rearm: false,
+                    smooth: false,
                 }
             }
         }

@@ -423,7 +423,7 @@ impl Integrator {
         let resp = p.handle_event(i, st.t, &st.q, &st.v, &st.lambda, &mut st.topology);
         if resp.topology_changed || resp.impact.is_some() {
             self.make_consistent(p, resp.impact, resp.topology_changed)?;
-        } else {
+        } else if !resp.smooth {
             // forces may jump (a latch face ends): consistent accelerations and a~ = a
             consistent::solve_accelerations(p, &mut self.state, &mut self.ws)?;
         }
@@ -439,12 +439,17 @@ impl Integrator {
             released.extend(r);
         }
         self.eval_events(p);
+        // the handled event is across, also where its value is not: handled at the start of the
+        // step, or a round-off short of zero after the step to the located time was taken again
+        // (its Newton iteration starts from another matrix than the one of the location; read from
+        // its sign, the same crossing fired a second time). Not when the topology changed: a stop's
+        // function is then another one (its multiplier instead of its gap), and its sign counts.
+        let across = at_base || !resp.topology_changed;
         for k in 0..ne {
             let old = self.state.event_sign[k];
             let fallback = if k == i { -old } else { old };
-            self.state.event_sign[k] = match (k == i, resp.rearm, at_base) {
+            self.state.event_sign[k] = match (k == i, resp.rearm, across) {
                 (true, true, _) => old,
-                // handled at the start of the step, where its value is not yet across
                 (true, false, true) => -old,
                 _ => sgn(self.ws.g_new[k], fallback),
             };
@@ -463,8 +468,12 @@ impl Integrator {
         }
         // restart: forces, accelerations or the topology may jump at an event, so the step history
         // is void and the step starts small again (at most h_init); it grows back from there
-        self.state.h_last = 0.0;
-        self.state.h = self.state.h.min(self.settings.h_init);
+        // (not after a smooth event: nothing jumped, and the step size and history stay valid)
+        let smooth = resp.smooth && !resp.topology_changed && resp.impact.is_none();
+        if !smooth || !released.is_empty() {
+            self.state.h_last = 0.0;
+            self.state.h = self.state.h.min(self.settings.h_init);
+        }
         Ok(Stop::Event {
             t: self.state.t,
             index: i,

@@ -133,11 +133,9 @@ pub(crate) fn try_step<P: MbsProblem>(
             break;
         }
         p.forces(t1, &st.q, &st.v, &st.topology, &mut ws.f);
-        p.mass(&st.q, &mut ws.mass);
-        for i in 0..n {
-            let row = &ws.mass[i * n..(i + 1) * n];
-            let ma = dot(row, &st.a);
-            ws.rhs[i] = ma - ws.f[i];
+        p.mass_times(&st.q, &st.a, &mut ws.rhs[..n]);
+        for (r, f) in ws.rhs[..n].iter_mut().zip(&ws.f) {
+            *r -= f;
         }
         for r in 0..nc {
             let l = st.lambda[r];
@@ -155,6 +153,7 @@ pub(crate) fn try_step<P: MbsProblem>(
             ws.rhs[n + r] = if ws.ce.active[r] { -ws.ce.phi[r] } else { 0.0 };
         }
         if need {
+            p.mass(&st.q, &mut ws.mass);
             p.force_jacobians(t1, &st.q, &st.v, &st.topology, &mut ws.k, &mut ws.c);
             let (cs, ks) = (gp / bp, 1.0 / bp);
             for i in 0..n {
@@ -220,12 +219,13 @@ pub(crate) fn try_step<P: MbsProblem>(
             };
             stalled = theta > 0.9 && dq_norm <= 10.0 * set.newton_tol;
         }
-        if it > 0 && dq_norm > 10.0 * set.newton_tol && dq_norm > 0.9 * prev {
+        if it > 0 && dq_norm > 10.0 * set.newton_tol {
             if fresh {
                 if dq_norm > 2.0 * prev {
                     break;
                 }
-            } else {
+            } else if dq_norm > 0.9 * prev || too_slow(dq_norm, prev, set.max_newton - it, set) {
+                // the reused matrix will not get there: rebuild it at this iterate
                 st.newton.valid = false;
             }
         }
@@ -234,23 +234,18 @@ pub(crate) fn try_step<P: MbsProblem>(
     Err(StepFail::NoConvergence { stale: !fresh })
 }
 
-/// Dot product with four independent partial sums (the sequential sum is bound by the latency of
-/// the additions; the mass rows are long and mostly zero).
-fn dot(x: &[f64], y: &[f64]) -> f64 {
-    let mut acc = [0.0; 4];
-    let (xc, yc) = (x.chunks_exact(4), y.chunks_exact(4));
-    let tail: f64 = xc
-        .remainder()
-        .iter()
-        .zip(yc.remainder())
-        .map(|(a, b)| a * b)
-        .sum();
-    for (a, b) in xc.zip(yc) {
-        for k in 0..4 {
-            acc[k] += a[k] * b[k];
-        }
+/// Whether a linear contraction at the rate of the last correction (`dq` after `prev`, weighted norms)
+/// leaves a remaining error above the rate test's tolerance after the `left` corrections that
+/// remain (Hairer & Wanner, Solving ODEs II, IV.8, Eq. (8.17)). Running out the iterations of a
+/// slowly contracting reused matrix and then retrying the step with a fresh one costs more than
+/// rebuilding it at once.
+fn too_slow(dq: f64, prev: f64, left: usize, set: &Settings) -> bool {
+    let theta = dq / prev;
+    if theta.is_nan() || theta >= 1.0 {
+        return true;
     }
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+    let left = i32::try_from(left).unwrap_or(i32::MAX);
+    dq * theta.powi(left) / (1.0 - theta) > RATE_TOL_FACTOR * set.newton_tol
 }
 
 /// Weighted RMS local error estimate of the positions of the step just taken from `ws.base`.
