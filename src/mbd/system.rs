@@ -252,6 +252,22 @@ impl System {
             .map(|i| &self.flex[i])
     }
 
+    /// `f(nb, block)` with the nb x nb mass block (nb = 3 + modes) of body `k` at `q` when it is
+    /// flexible (evaluated into the body's work matrix); `None` for a rigid body.
+    fn with_flex_mass<R>(
+        &self,
+        k: usize,
+        q: &[f64],
+        f: impl FnOnce(usize, &DMat) -> R,
+    ) -> Option<R> {
+        let p = self.flex_part(k)?;
+        let i = self.body_dofs[k];
+        let nb = 3 + p.modes();
+        let mut w = p.work.borrow_mut();
+        p.reduced.mass_matrix(q[i + 2], &q[i + 3..i + nb], &mut w.m);
+        Some(f(nb, &w.m))
+    }
+
     /// Add a marker at FE node `node` of flexible body `body` with axis angle `angle` (rad, relative
     /// to the node's undeformed tangent frame = the body frame); returns its index.
     ///
@@ -661,20 +677,18 @@ impl MbsProblem for System {
         m.iter_mut().for_each(|x| *x = 0.0);
         for (k, b) in self.bodies.iter().enumerate() {
             let i = self.body_dofs[k];
-            if let Some(p) = self.flex_part(k) {
-                let nb = 3 + p.modes();
-                let mut w = p.work.borrow_mut();
-                p.reduced.mass_matrix(q[i + 2], &q[i + 3..i + nb], &mut w.m);
+            let flex = self.with_flex_mass(k, q, |nb, block| {
                 for r in 0..nb {
                     for c in 0..nb {
-                        m[(i + r) * n + i + c] = w.m[(r, c)];
+                        m[(i + r) * n + i + c] = block[(r, c)];
                     }
                 }
-                continue;
+            });
+            if flex.is_none() {
+                m[i * n + i] = b.mass;
+                m[(i + 1) * n + i + 1] = b.mass;
+                m[(i + 2) * n + i + 2] = b.inertia;
             }
-            m[i * n + i] = b.mass;
-            m[(i + 1) * n + i + 1] = b.mass;
-            m[(i + 2) * n + i + 2] = b.inertia;
         }
     }
 
@@ -683,18 +697,16 @@ impl MbsProblem for System {
     fn mass_times(&self, q: &[f64], a: &[f64], out: &mut [f64]) {
         for (k, b) in self.bodies.iter().enumerate() {
             let i = self.body_dofs[k];
-            if let Some(p) = self.flex_part(k) {
-                let nb = 3 + p.modes();
-                let mut w = p.work.borrow_mut();
-                p.reduced.mass_matrix(q[i + 2], &q[i + 3..i + nb], &mut w.m);
+            let flex = self.with_flex_mass(k, q, |nb, block| {
                 for r in 0..nb {
-                    out[i + r] = (0..nb).map(|c| w.m[(r, c)] * a[i + c]).sum();
+                    out[i + r] = (0..nb).map(|c| block[(r, c)] * a[i + c]).sum();
                 }
-                continue;
+            });
+            if flex.is_none() {
+                out[i] = b.mass * a[i];
+                out[i + 1] = b.mass * a[i + 1];
+                out[i + 2] = b.inertia * a[i + 2];
             }
-            out[i] = b.mass * a[i];
-            out[i + 1] = b.mass * a[i + 1];
-            out[i + 2] = b.inertia * a[i + 2];
         }
     }
 
