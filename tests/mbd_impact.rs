@@ -59,12 +59,7 @@ fn compliant_contact_begins_at_the_analytic_time_and_rebounds_near_the_restituti
     let mut events = Vec::new();
     while events.len() < 2 {
         match integ.advance_to(&mut sys, 1.0).unwrap() {
-            Stop::Event { t, .. } => {
-                // the contact force starts from zero at zero penetration: the event does not
-                // restart the integrator (step history and step size kept)
-                assert!(integ.state().h_last > 0.0, "restarted at {t} s");
-                events.push((t, integ.state().v[1]));
-            }
+            Stop::Event { t, .. } => events.push((t, integ.state().v[1])),
             Stop::Reached { .. } => break,
         }
     }

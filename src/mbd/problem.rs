@@ -104,10 +104,6 @@ pub struct EventResponse {
     /// speed; read from its sign, a micro-bounce that ends within the next step would hide the next
     /// approach. `false` for a genuine crossing (contact gaps, switches, stop activation and release).
     pub rearm: bool,
-    /// Positions, velocities and forces are continuous through the event and the topology stays (a
-    /// compliant contact begins or ends: its force is zero at zero penetration): the integrator keeps
-    /// its step size, step history and Newton matrix instead of restarting.
-    pub smooth: bool,
 }
 
 /// A planar multibody problem in the form of Eq. (6)-(8).

@@ -872,12 +872,7 @@ impl MbsProblem for System {
                 if rate < 0.0 {
                     topo.impact_speed[c] = -rate;
                 }
-                // k delta^e with e >= 1 starts from zero with a bounded slope; the damping factor
-                // that changes with the impact speed multiplies it
-                EventResponse {
-                    smooth: ct.exponent >= 1.0,
-                    ..EventResponse::default()
-                }
+                EventResponse::default()
             }
             EventSource::FaceStart(_) | EventSource::FaceEnd(_) => EventResponse::default(),
             EventSource::Stop(s) => {
@@ -889,7 +884,6 @@ impl MbsProblem for System {
                         topology_changed: true,
                         impact: None,
                         rearm: false,
-                        smooth: false,
                     };
                 }
                 let mut rows = [Row::default(); 1];
@@ -908,7 +902,6 @@ impl MbsProblem for System {
                         topology_changed: true,
                         impact: None,
                         rearm: false,
-                        smooth: false,
                     }
                 } else {
                     // after the jump the gap opens at `rebound` >= rest_speed > 0: its function is
@@ -917,7 +910,6 @@ impl MbsProblem for System {
                         topology_changed: false,
                         impact: Some((self.row_start[k], rebound)),
                         rearm: true,
-                        smooth: false,
                     }
                 }
             }
@@ -933,7 +925,6 @@ impl MbsProblem for System {
                     topology_changed: !(sw.activate.is_empty() && sw.deactivate.is_empty()),
                     impact: None,
                     rearm: false,
-                    smooth: false,
                 }
             }
         }

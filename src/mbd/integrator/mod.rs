@@ -445,7 +445,7 @@ impl Integrator {
         let resp = p.handle_event(i, st.t, &st.q, &st.v, &st.lambda, &mut st.topology);
         if resp.topology_changed || resp.impact.is_some() {
             self.make_consistent(p, resp.impact, resp.topology_changed)?;
-        } else if !resp.smooth {
+        } else {
             // forces may jump (a latch face ends): consistent accelerations and a~ = a
             consistent::solve_accelerations(p, &mut self.state, &mut self.ws)?;
         }
@@ -481,12 +481,8 @@ impl Integrator {
         }
         // restart: forces, accelerations or the topology may jump at an event, so the step history
         // is void and the step starts small again (at most h_init); it grows back from there
-        // (not after a smooth event: nothing jumped, and the step size and history stay valid)
-        let smooth = resp.smooth && !resp.topology_changed && resp.impact.is_none();
-        if !smooth || !released.is_empty() {
-            self.state.h_last = 0.0;
-            self.state.h = self.state.h.min(self.settings.h_init);
-        }
+        self.state.h_last = 0.0;
+        self.state.h = self.state.h.min(self.settings.h_init);
         Ok(Stop::Event {
             t: self.state.t,
             index: i,
