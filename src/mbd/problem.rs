@@ -120,21 +120,6 @@ pub trait MbsProblem {
     fn initial_state(&self) -> (Vec<f64>, Vec<f64>);
     /// Mass matrix M(q), row-major n_q x n_q (overwrite), kg and kg m^2.
     fn mass(&self, q: &[f64], m: &mut [f64]);
-    /// The product M(q) a (overwrite `out`, n_q entries), N and N m: every Newton iteration needs
-    /// it, the matrix itself only when the Newton matrix is rebuilt. The default forms the dense
-    /// matrix (allocating); a problem with block structure should multiply block by block.
-    fn mass_times(&self, q: &[f64], a: &[f64], out: &mut [f64]) {
-        let n = a.len();
-        let mut m = vec![0.0; n * n];
-        self.mass(q, &mut m);
-        for (i, o) in out.iter_mut().enumerate().take(n) {
-            *o = m[i * n..(i + 1) * n]
-                .iter()
-                .zip(a)
-                .map(|(x, y)| x * y)
-                .sum();
-        }
-    }
     /// Applied forces Q(t, q, v) (overwrite), N and N m.
     fn forces(&mut self, t: f64, q: &[f64], v: &[f64], topo: &Topology, f: &mut [f64]);
     /// Tangent matrices K = -dQ/dq and C = -dQ/dv (overwrite), row-major n_q x n_q.
@@ -147,9 +132,7 @@ pub trait MbsProblem {
         k: &mut [f64],
         c: &mut [f64],
     );
-    /// Constraint quantities at (t, q, v); `hess_lambda` is filled for `lambda` when given. `out`
-    /// comes from [`ConstraintEval::new`] for this problem and is written only by this function:
-    /// entries of `jac` and `hess_lambda` that no constraint touches may be left as they are.
+    /// Constraint quantities at (t, q, v); `hess_lambda` is filled for `lambda` when given.
     fn constraints(
         &self,
         t: f64,

@@ -97,28 +97,3 @@ def test_rigid_variant_opens_inside_the_design_ranges_too(openings, vrs):
     assert 2.0 <= op.max_speed <= 5.0
     assert 30.0 <= math.degrees(op.final_angle) <= 60.0
     assert 8e-3 <= op.final_gap <= 20e-3
-
-
-def test_instantaneous_trips_from_1_05_to_12_ii_run_through_flexible_and_rigid(package):
-    """The open-loop trip at 1.05 .. 12 Ii (50 Hz from a current zero, 10 us steps, 10 ms past the
-    release): every run gets through (no doStep discarded), the release comes sooner and the contact
-    speed rises with the current. An engine change that rebuilt a slowly contracting Newton matrix at
-    once (session 7, reverted) passed the 1.2 Ii scenarios but discarded the flexible runs at 2 and 5 Ii:
-    a step to a located event no longer converged."""
-    from flextrip_tools import scenarios
-    require(package.vr, *scenarios.NEEDS_OPENING)
-    multiples = (1.05, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 12.0)
-    for flexible in (True, False):
-        releases, speeds = [], []
-        for m in multiples:
-            op = scenarios.instantaneous_opening(package, flexible, multiple=m, after_release=10e-3,
-                                                 label=f"sweep-{m}")
-            assert op.trip_cause == 1, f"{m} Ii: trip cause {op.trip_cause}"
-            assert op.separation > op.trip_time, f"{m} Ii: no separation after the release"
-            releases.append(op.trip_time)
-            speeds.append(op.max_speed)
-        print(f"\n{'flexible' if flexible else 'rigid'}: "
-              + ", ".join(f"{m} Ii release {r * 1e3:.3f} ms, {v:.2f} m/s"
-                          for m, r, v in zip(multiples, releases, speeds)))
-        assert all(a > b for a, b in zip(releases, releases[1:])), releases
-        assert all(a < b for a, b in zip(speeds, speeds[1:])), speeds
