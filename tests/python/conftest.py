@@ -1,6 +1,7 @@
 """Shared fixtures for the fmpy tests of the packaged FMU (built by scripts/build-fmu before pytest)."""
 from __future__ import annotations
 
+import os
 import pathlib
 import sys
 from ctypes import byref
@@ -17,7 +18,8 @@ from fmpy.fmi2 import (
 from fmpy.logging import addLoggerProxy
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-FMU = ROOT / "fmu" / "FlexTrip.fmu"
+# FLEXTRIP_FMU runs the tests against another FMU (an older build, for a comparison)
+FMU = pathlib.Path(os.environ.get("FLEXTRIP_FMU", ROOT / "fmu" / "FlexTrip.fmu"))
 
 
 @pytest.fixture(scope="session")

@@ -97,3 +97,53 @@ def test_rigid_variant_opens_inside_the_design_ranges_too(openings, vrs):
     assert 2.0 <= op.max_speed <= 5.0
     assert 30.0 <= math.degrees(op.final_angle) <= 60.0
     assert 8e-3 <= op.final_gap <= 20e-3
+
+
+def test_instantaneous_trips_from_1_05_to_12_ii_run_through_flexible_and_rigid(package):
+    """The open-loop trip at 1.05 .. 12 Ii (50 Hz from a current zero, 10 us steps, 10 ms past the
+    release): every run gets through (no doStep discarded), the release comes sooner and the contact
+    speed rises with the current. An engine change that rebuilt a slowly contracting Newton matrix at
+    once (session 7, reverted) passed the 1.2 Ii scenarios but discarded the flexible runs at 2 and 5 Ii:
+    a step to a located event no longer converged."""
+    from flextrip_tools import scenarios
+    require(package.vr, *scenarios.NEEDS_OPENING)
+    multiples = (1.05, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 12.0)
+    for flexible in (True, False):
+        releases, speeds = [], []
+        for m in multiples:
+            op = scenarios.instantaneous_opening(package, flexible, multiple=m, after_release=10e-3,
+                                                 label=f"sweep-{m}")
+            assert op.trip_cause == 1, f"{m} Ii: trip cause {op.trip_cause}"
+            assert op.separation > op.trip_time, f"{m} Ii: no separation after the release"
+            releases.append(op.trip_time)
+            speeds.append(op.max_speed)
+        print(f"\n{'flexible' if flexible else 'rigid'}: "
+              + ", ".join(f"{m} Ii release {r * 1e3:.3f} ms, {v:.2f} m/s"
+                          for m, r, v in zip(multiples, releases, speeds)))
+        assert all(a > b for a, b in zip(releases, releases[1:])), releases
+        assert all(a < b for a, b in zip(speeds, speeds[1:])), speeds
+
+
+def test_the_1_2_ii_trip_runs_through_at_communication_steps_from_1_us_to_0_1_ms(package):
+    """The flexible and the rigid 1.2 Ii trip at communication steps of 1, 3, 10, 30 and 100 us: every
+    run gets through (no doStep discarded), and the latch release, the separation and the largest
+    contact speed agree across the steps. The integrator's own steps do not depend on the communication
+    step, but each doStep ends on a communication point and the input is the chord over the step, so the
+    runs differ a little; the separation is seen at communication points (within one step h)."""
+    from flextrip_tools import scenarios
+    require(package.vr, *scenarios.NEEDS_OPENING)
+    steps = (1e-6, 3e-6, 1e-5, 3e-5, 1e-4)
+    for flexible in (True, False):
+        runs = [scenarios.instantaneous_opening(package, flexible, h=h, after_release=6e-3,
+                                                label=f"hsweep-{h:g}") for h in steps]
+        print(f"\n{'flexible' if flexible else 'rigid'}: "
+              + ", ".join(f"h {op.h * 1e6:g} us: release {op.trip_time * 1e3:.4f} ms, separation "
+                          f"+{(op.separation - op.trip_time) * 1e3:.3f} ms, {op.max_speed:.4f} m/s"
+                          for op in runs))
+        ref = runs[0]
+        for op in runs:
+            assert op.trip_cause == 1, f"h {op.h:g} s: trip cause {op.trip_cause}"
+            assert abs(op.trip_time - ref.trip_time) < 20e-6, (op.h, op.trip_time, ref.trip_time)
+            assert abs((op.separation - op.trip_time) - (ref.separation - ref.trip_time)) <= op.h + 20e-6, \
+                (op.h, op.separation, ref.separation)
+            assert abs(op.max_speed / ref.max_speed - 1) < 0.02, (op.h, op.max_speed, ref.max_speed)

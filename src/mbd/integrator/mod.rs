@@ -1,9 +1,10 @@
 //! The generalized-alpha integrator of DESIGN section 6 for the index-3 DAE of Eq. (6): Newton on the
 //! accelerations with Jacobian reuse ([`newton`]), a local error estimate with step-size control,
 //! internal steps that land exactly on the requested end time, events located on the discrete solution
-//! by the Illinois method to `event_tol` (Eq. (8) sign changes), the step cut there, the topology
-//! switched (Eq. (7)) and positions, velocities, accelerations and multipliers made consistent again
-//! ([`consistent`]). The integrator knows only [`MbsProblem`].
+//! by the Illinois method to `event_tol` (Eq. (8) sign changes), the step cut there (taken again from
+//! the start of the step; if that does not converge, the location's converged step of that size is
+//! kept), the topology switched (Eq. (7)) and positions, velocities, accelerations and multipliers
+//! made consistent again ([`consistent`]). The integrator knows only [`MbsProblem`].
 
 mod consistent;
 mod newton;
@@ -165,23 +166,11 @@ impl Integrator {
     }
 
     fn save_base(&mut self) {
-        let (st, b) = (&self.state, &mut self.ws.base);
-        b.t = st.t;
-        b.q.copy_from_slice(&st.q);
-        b.v.copy_from_slice(&st.v);
-        b.a.copy_from_slice(&st.a);
-        b.a_aux.copy_from_slice(&st.a_aux);
-        b.lambda.copy_from_slice(&st.lambda);
+        self.ws.base.take(&self.state, 0.0);
     }
 
     fn restore_base(&mut self) {
-        let (st, b) = (&mut self.state, &self.ws.base);
-        st.t = b.t;
-        st.q.copy_from_slice(&b.q);
-        st.v.copy_from_slice(&b.v);
-        st.a.copy_from_slice(&b.a);
-        st.a_aux.copy_from_slice(&b.a_aux);
-        st.lambda.copy_from_slice(&b.lambda);
+        self.ws.base.put(&mut self.state);
     }
 
     /// A step of size h from the snapshot, retrying once with a fresh matrix if the reused one failed.
@@ -216,7 +205,8 @@ impl Integrator {
         Some(self.ws.g_new[i])
     }
 
-    /// Illinois root finding of event i on (0, h]: returns the step size that just crosses.
+    /// Illinois root finding of event i on (0, h]: returns the step size that just crosses. The end of
+    /// the converged step of that size is left in `ws.cross` (which holds the step of size h on entry).
     fn locate<P: MbsProblem>(&mut self, p: &mut P, i: usize, h: f64, g0: f64, gh: f64) -> f64 {
         let old = self.state.event_sign[i];
         let crossed = |g: f64| sgn(g, -old) != old;
@@ -240,6 +230,7 @@ impl Integrator {
                     Some(ft) if crossed(ft) => {
                         b = tau;
                         fb = ft;
+                        self.ws.cross.take(&self.state, self.ws.residual);
                     }
                     Some(ft) => {
                         a = tau;
@@ -252,6 +243,7 @@ impl Integrator {
             if crossed(ft) {
                 b = tau;
                 fb = ft;
+                self.ws.cross.take(&self.state, self.ws.residual);
                 if side == 1 {
                     fa *= 0.5;
                 }
@@ -394,12 +386,16 @@ impl Integrator {
                 &mut self.ws.g_base,
             );
         }
+        // the converged step that triggered: where every location starts from
+        self.ws.step_end.take(&self.state, self.ws.residual);
         let mut best = (h, usize::MAX);
         for i in 0..ne {
             if self.ws.triggered[i] {
+                self.ws.cross.copy_from(&self.ws.step_end);
                 let tau = self.locate(p, i, h, self.ws.g_base[i], self.ws.g_step[i]);
                 if tau < best.0 || best.1 == usize::MAX {
                     best = (tau, i);
+                    std::mem::swap(&mut self.ws.cross, &mut self.ws.best);
                 }
             }
         }
@@ -410,12 +406,13 @@ impl Integrator {
             // step of a few ulps would only fail to converge
             self.restore_base();
         } else {
-            self.attempt(p, tau)
-                .map_err(|_| MbdError::StepSizeTooSmall {
-                    t: self.ws.base.t,
-                    h: tau,
-                    rejected: self.state.stats.rejected_steps,
-                })?;
+            if self.attempt(p, tau).is_err() {
+                // the step of this size converged during the location, but not again now (the
+                // reused Newton matrix and its rate estimate have moved on since): keep the end of
+                // that converged step (this used to end the run with "step size below h_min")
+                self.ws.residual = self.ws.best.put(&mut self.state);
+                self.state.stats.event_step_fallbacks += 1;
+            }
             self.accept(tau);
         }
         self.state.stats.events += 1;

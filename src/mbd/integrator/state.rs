@@ -19,6 +19,10 @@ pub struct Stats {
     pub jacobian_evaluations: u64,
     /// Located and handled events.
     pub events: u64,
+    /// Located events whose step, taken again from the start of the step, did not converge again:
+    /// the converged step of the location was kept instead.
+    #[serde(default)]
+    pub event_step_fallbacks: u64,
     /// Largest scaled constraint residual max |Psi_i| / scale_i at an accepted step (dimensionless).
     pub max_constraint_residual: f64,
 }

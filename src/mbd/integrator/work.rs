@@ -2,10 +2,12 @@
 //! saddle-point matrix, scratch LU, the start-of-step snapshot and event-function values. Nothing in
 //! here survives a step: the state that does lives in [`super::State`].
 
+use super::State;
 use crate::mbd::lu::Lu;
 use crate::mbd::problem::ConstraintEval;
 
-/// The state at the start of a step (step attempts and event location restart from it).
+/// The part of the state a step attempt writes: the start of a step (attempts and event location
+/// restart from it), or the end of a converged step kept by the event location.
 pub(crate) struct Snapshot {
     pub t: f64,
     pub q: Vec<f64>,
@@ -13,6 +15,55 @@ pub(crate) struct Snapshot {
     pub a: Vec<f64>,
     pub a_aux: Vec<f64>,
     pub lambda: Vec<f64>,
+    /// Scaled constraint residual of the converged step (end-of-step snapshots only).
+    pub residual: f64,
+}
+
+impl Snapshot {
+    fn new(n: usize, nc: usize) -> Self {
+        Self {
+            t: 0.0,
+            q: vec![0.0; n],
+            v: vec![0.0; n],
+            a: vec![0.0; n],
+            a_aux: vec![0.0; n],
+            lambda: vec![0.0; nc],
+            residual: 0.0,
+        }
+    }
+
+    /// Copy the step-written part of `st` (and the step's residual) into the snapshot.
+    pub fn take(&mut self, st: &State, residual: f64) {
+        self.t = st.t;
+        self.q.copy_from_slice(&st.q);
+        self.v.copy_from_slice(&st.v);
+        self.a.copy_from_slice(&st.a);
+        self.a_aux.copy_from_slice(&st.a_aux);
+        self.lambda.copy_from_slice(&st.lambda);
+        self.residual = residual;
+    }
+
+    /// Copy another snapshot into this one.
+    pub fn copy_from(&mut self, o: &Snapshot) {
+        self.t = o.t;
+        self.q.copy_from_slice(&o.q);
+        self.v.copy_from_slice(&o.v);
+        self.a.copy_from_slice(&o.a);
+        self.a_aux.copy_from_slice(&o.a_aux);
+        self.lambda.copy_from_slice(&o.lambda);
+        self.residual = o.residual;
+    }
+
+    /// Copy the snapshot back into `st`; returns the residual it was taken with.
+    pub fn put(&self, st: &mut State) -> f64 {
+        st.t = self.t;
+        st.q.copy_from_slice(&self.q);
+        st.v.copy_from_slice(&self.v);
+        st.a.copy_from_slice(&self.a);
+        st.a_aux.copy_from_slice(&self.a_aux);
+        st.lambda.copy_from_slice(&self.lambda);
+        self.residual
+    }
 }
 
 /// Preallocated buffers.
@@ -30,6 +81,13 @@ pub(crate) struct Work {
     pub tmp: Vec<f64>,
     pub lu: Lu,
     pub base: Snapshot,
+    /// The end of the step in which events triggered.
+    pub step_end: Snapshot,
+    /// The end of the last converged step that crosses the event being located (initially the
+    /// step that triggered it).
+    pub cross: Snapshot,
+    /// `cross` of the earliest event located so far in this step.
+    pub best: Snapshot,
     pub g_base: Vec<f64>,
     pub g_new: Vec<f64>,
     pub g_step: Vec<f64>,
@@ -54,14 +112,10 @@ impl Work {
             rhs: z(nt),
             tmp: z(nt),
             lu: Lu::new(nt),
-            base: Snapshot {
-                t: 0.0,
-                q: z(n),
-                v: z(n),
-                a: z(n),
-                a_aux: z(n),
-                lambda: z(nc),
-            },
+            base: Snapshot::new(n, nc),
+            step_end: Snapshot::new(n, nc),
+            cross: Snapshot::new(n, nc),
+            best: Snapshot::new(n, nc),
             g_base: z(ne),
             g_new: z(ne),
             g_step: z(ne),
