@@ -10,7 +10,7 @@
 
 mod common;
 
-use flextrip::mbd::{ConstraintEval, MbsProblem, System};
+use flextrip::mbd::{ConstraintEval, MbsProblem, System, row_dot};
 
 fn state(sys: &System) -> (Vec<f64>, Vec<f64>) {
     // the model's initial state, off the constraint manifold on purpose, and non-zero velocities
@@ -121,6 +121,37 @@ fn check(name: &str, gravity: Option<[f64; 2]>) {
     assert!(jerr < 1e-8, "{name}: Psi_q");
     assert!(herr <= 1e-6 * hmax.max(1.0), "{name}: hess");
     assert!(gerr < 1e-5 * max_abs(&ce.gamma).max(1.0), "{name}: gamma");
+    // a buffer used before, at another state and with every row active, gives exactly what a fresh
+    // one gives with half of the rows switched off (constraints() zeroes only the blocks it writes)
+    let mut half = topo.clone();
+    for (k, on) in half.active.iter_mut().enumerate() {
+        *on &= k % 2 == 0;
+    }
+    let mut all = topo.clone();
+    all.active.iter_mut().for_each(|x| *x = true);
+    let mut used = ConstraintEval::new(n, nc);
+    sys.constraints(t, &a, &v, Some(&lambda), &all, &mut used);
+    sys.constraints(t, &q, &v, Some(&lambda), &half, &mut used);
+    let mut fresh = ConstraintEval::new(n, nc);
+    sys.constraints(t, &q, &v, Some(&lambda), &half, &mut fresh);
+    assert_eq!(used.jac, fresh.jac, "{name}: Psi_q of a used buffer");
+    assert_eq!(
+        used.hess_lambda, fresh.hess_lambda,
+        "{name}: hess of a used buffer"
+    );
+    // the block-by-block M a is the dense product bit for bit (the sum order of row_dot)
+    let mut m = vec![0.0; n * n];
+    sys.mass(&q, &mut m);
+    let mut ma = vec![0.0; n];
+    sys.mass_times(&q, &a, &mut ma);
+    for (i, x) in ma.iter().enumerate() {
+        let dense = row_dot(n, 0..n, |j| m[i * n + j] * a[j]);
+        assert_eq!(
+            x.to_bits(),
+            dense.to_bits(),
+            "{name}: (M a)[{i}] = {x} against {dense}"
+        );
+    }
 }
 
 #[test]

@@ -395,6 +395,9 @@ impl MbsProblem for Driven<'_> {
     fn mass(&self, q: &[f64], m: &mut [f64]) {
         self.sys.mass(q, m);
     }
+    fn mass_times(&self, q: &[f64], a: &[f64], out: &mut [f64]) {
+        self.sys.mass_times(q, a, out);
+    }
     fn forces(&mut self, t: f64, q: &[f64], v: &[f64], topo: &Topology, f: &mut [f64]) {
         self.sys.forces(t, q, v, topo, f);
         self.loads.add(self.sys, self.ix, &self.drive, t, q, v, f);

@@ -65,7 +65,7 @@ pub use integrator::{
 };
 pub use joint::{Constraint, ConstraintKind};
 pub use lu::Lu;
-pub use problem::{ConstraintEval, Direction, EventResponse, MbsProblem, Topology};
+pub use problem::{ConstraintEval, Direction, EventResponse, MbsProblem, Topology, row_dot};
 pub use profile::Profile;
 pub use run::{Recorder, RunResult, run_model, run_model_file};
 pub use settle::{SETTLE_TOL, settle_text};

@@ -7,6 +7,8 @@
 //! with the split of Eq. (7) into always-active and event-switched rows, and event functions whose sign
 //! changes (Eq. (8)) are located by the integrator. The integrator never sees bodies or joints.
 
+use std::ops::Range;
+
 use serde::{Deserialize, Serialize};
 
 /// The variable part of the model: which constraint elements are active and the memory of contacts.
@@ -106,6 +108,26 @@ pub struct EventResponse {
     pub rearm: bool,
 }
 
+/// The sum over `cols` of `term(j)`, the products of a row of length `n` with a vector whose other
+/// products are zero, in the order of the dense dot product of [`MbsProblem::mass_times`]: four
+/// partial sums by column index mod 4 up to the last full group of four (a sequential sum is bound
+/// by the latency of the additions), the remaining columns in order, combined as
+/// ((s0 + s1) + (s2 + s3)) + rest. Over a block of the row it gives the dense row's value bit for
+/// bit: the zero products add nothing.
+pub fn row_dot(n: usize, cols: Range<usize>, mut term: impl FnMut(usize) -> f64) -> f64 {
+    let full = n - n % 4;
+    let mut acc = [0.0; 4];
+    let mut rest = 0.0;
+    for j in cols {
+        if j < full {
+            acc[j % 4] += term(j);
+        } else {
+            rest += term(j);
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + rest
+}
+
 /// A planar multibody problem in the form of Eq. (6)-(8).
 pub trait MbsProblem {
     /// Number of generalized coordinates n_q.
@@ -120,6 +142,18 @@ pub trait MbsProblem {
     fn initial_state(&self) -> (Vec<f64>, Vec<f64>);
     /// Mass matrix M(q), row-major n_q x n_q (overwrite), kg and kg m^2.
     fn mass(&self, q: &[f64], m: &mut [f64]);
+    /// The product M(q) a (overwrite `out`, n_q entries), N and N m: every Newton iteration needs
+    /// it, the matrix itself only when the Newton matrix is rebuilt. The default forms the dense
+    /// matrix (allocating); a problem with block structure should multiply block by block, summing
+    /// with [`row_dot`] (then both give the same value bit for bit).
+    fn mass_times(&self, q: &[f64], a: &[f64], out: &mut [f64]) {
+        let n = a.len();
+        let mut m = vec![0.0; n * n];
+        self.mass(q, &mut m);
+        for (i, o) in out.iter_mut().enumerate().take(n) {
+            *o = row_dot(n, 0..n, |j| m[i * n + j] * a[j]);
+        }
+    }
     /// Applied forces Q(t, q, v) (overwrite), N and N m.
     fn forces(&mut self, t: f64, q: &[f64], v: &[f64], topo: &Topology, f: &mut [f64]);
     /// Tangent matrices K = -dQ/dq and C = -dQ/dv (overwrite), row-major n_q x n_q.
@@ -132,7 +166,9 @@ pub trait MbsProblem {
         k: &mut [f64],
         c: &mut [f64],
     );
-    /// Constraint quantities at (t, q, v); `hess_lambda` is filled for `lambda` when given.
+    /// Constraint quantities at (t, q, v); `hess_lambda` is filled for `lambda` when given. `out`
+    /// comes from [`ConstraintEval::new`] for this problem and is written only by this function:
+    /// entries of `jac` and `hess_lambda` that no constraint touches may be left as they are.
     fn constraints(
         &self,
         t: f64,

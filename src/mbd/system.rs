@@ -8,7 +8,7 @@ use super::error::MbdError;
 use super::force::{ForceCallback, ForceElement};
 use super::joint::{Constraint, ConstraintKind, Row};
 use super::pair::PairMap;
-use super::problem::{ConstraintEval, Direction, EventResponse, MbsProblem, Topology};
+use super::problem::{ConstraintEval, Direction, EventResponse, MbsProblem, Topology, row_dot};
 use crate::flex::ReducedBody;
 use crate::math::{DMat, Vec2, cross, perp, rot};
 use std::cell::RefCell;
@@ -250,6 +250,22 @@ impl System {
             .copied()
             .flatten()
             .map(|i| &self.flex[i])
+    }
+
+    /// `f(nb, block)` with the nb x nb mass block (nb = 3 + modes) of body `k` at `q` when it is
+    /// flexible (evaluated into the body's work matrix); `None` for a rigid body.
+    fn with_flex_mass<R>(
+        &self,
+        k: usize,
+        q: &[f64],
+        f: impl FnOnce(usize, &DMat) -> R,
+    ) -> Option<R> {
+        let p = self.flex_part(k)?;
+        let i = self.body_dofs[k];
+        let nb = 3 + p.modes();
+        let mut w = p.work.borrow_mut();
+        p.reduced.mass_matrix(q[i + 2], &q[i + 3..i + nb], &mut w.m);
+        Some(f(nb, &w.m))
     }
 
     /// Add a marker at FE node `node` of flexible body `body` with axis angle `angle` (rad, relative
@@ -661,20 +677,38 @@ impl MbsProblem for System {
         m.iter_mut().for_each(|x| *x = 0.0);
         for (k, b) in self.bodies.iter().enumerate() {
             let i = self.body_dofs[k];
-            if let Some(p) = self.flex_part(k) {
-                let nb = 3 + p.modes();
-                let mut w = p.work.borrow_mut();
-                p.reduced.mass_matrix(q[i + 2], &q[i + 3..i + nb], &mut w.m);
+            let flex = self.with_flex_mass(k, q, |nb, block| {
                 for r in 0..nb {
                     for c in 0..nb {
-                        m[(i + r) * n + i + c] = w.m[(r, c)];
+                        m[(i + r) * n + i + c] = block[(r, c)];
                     }
                 }
-                continue;
+            });
+            if flex.is_none() {
+                m[i * n + i] = b.mass;
+                m[(i + 1) * n + i + 1] = b.mass;
+                m[(i + 2) * n + i + 2] = b.inertia;
             }
-            m[i * n + i] = b.mass;
-            m[(i + 1) * n + i + 1] = b.mass;
-            m[(i + 2) * n + i + 2] = b.inertia;
+        }
+    }
+
+    /// Body by body: the mass matrix is block diagonal (3 x 3 diagonal for a rigid body, the
+    /// (3 + k) x (3 + k) block of the floating frame for a flexible one), summed with [`row_dot`] as
+    /// the dense product would be.
+    fn mass_times(&self, q: &[f64], a: &[f64], out: &mut [f64]) {
+        let n = self.n_q();
+        for (k, b) in self.bodies.iter().enumerate() {
+            let i = self.body_dofs[k];
+            let flex = self.with_flex_mass(k, q, |nb, block| {
+                for r in 0..nb {
+                    out[i + r] = row_dot(n, i..i + nb, |j| block[(r, j - i)] * a[j]);
+                }
+            });
+            if flex.is_none() {
+                for (r, m) in [b.mass, b.mass, b.inertia].into_iter().enumerate() {
+                    out[i + r] = row_dot(n, i + r..i + r + 1, |j| m * a[j]);
+                }
+            }
         }
     }
 
@@ -754,15 +788,36 @@ impl MbsProblem for System {
         out: &mut ConstraintEval,
     ) {
         let n = self.n_q();
-        out.jac.iter_mut().for_each(|x| *x = 0.0);
+        // a row writes only the columns of the bodies of its two markers, and its Hessian only
+        // their blocks: those are zeroed, the rest of the buffers stays zero from
+        // `ConstraintEval::new` (zeroing the dense n_q x n_q Hessian cost more than filling it)
+        let dofs = |mk: usize| {
+            let m = &self.markers[mk];
+            m.body.map(|_| m.first_dof..m.first_dof + 3 + m.modes())
+        };
         if lambda.is_some() {
-            out.hess_lambda.iter_mut().for_each(|x| *x = 0.0);
+            for c in &self.constraints {
+                let pair = [dofs(c.mi), dofs(c.mj)];
+                for ra in pair.iter().flatten() {
+                    for rb in pair.iter().flatten() {
+                        for r in ra.clone() {
+                            out.hess_lambda[r * n + rb.start..r * n + rb.end].fill(0.0);
+                        }
+                    }
+                }
+            }
         }
         let mut rows = [Row::default(); 3];
         for (k, c) in self.constraints.iter().enumerate() {
             let r0 = self.row_start[k];
             let nr = c.rows();
             let on = topo.active[k];
+            let pair = [dofs(c.mi), dofs(c.mj)];
+            for r in r0..r0 + nr {
+                for cols in pair.iter().flatten() {
+                    out.jac[r * n + cols.start..r * n + cols.end].fill(0.0);
+                }
+            }
             let pm = PairMap::at(&self.markers[c.mi], &self.markers[c.mj], q, v);
             let (si, sj) = pm.states();
             c.eval_states(si, sj, t, &mut rows[..nr]);
