@@ -109,11 +109,16 @@ fn a_stop_caught_by_a_plastic_impact_lets_go_when_the_forces_pull_it_off() {
         }
     }
     let t1 = impact.expect("the ball reaches the floor");
-    let st = integ.state();
+    println!("landing at {t1:.6} s");
     // after the catch the ball starts from rest on the floor with a = 20 / 1 - 9.81 m/s^2 up
-    let up = 0.5 * (20.0 - G) * (0.6 - t1) * (0.6 - t1);
+    assert_free_rise(integ.state(), k, 0.6 - t1);
+}
+
+/// The ball is off the stop (row `k`) and has risen freely from rest with 20 N up for `dt` s.
+fn assert_free_rise(st: &flextrip::mbd::State, k: usize, dt: f64) {
+    let up = 0.5 * (20.0 - G) * dt * dt;
     println!(
-        "landing at {t1:.6} s; at 0.6 s y = {:.6} m (free rise from rest: {up:.6} m), stop active: {}",
+        "after {dt:.6} s of rise y = {:.6} m (free rise from rest: {up:.6} m), stop active: {}",
         st.q[1], st.topology.active[k]
     );
     assert!(!st.topology.active[k], "the stop still holds the ball");
@@ -122,4 +127,28 @@ fn a_stop_caught_by_a_plastic_impact_lets_go_when_the_forces_pull_it_off() {
         "y = {} m, expected {up} m",
         st.q[1]
     );
+}
+
+/// The same pull on a stop that the model file gives as active at t = 0: the ball rests on the floor
+/// with 20 N up against m g = 9.81 N, so the stop's multiplier pulls from the start. The integrator
+/// must let go when it starts; then the ball rises from rest with the net 10.19 m/s^2.
+#[test]
+fn a_stop_active_at_the_start_lets_go_when_the_forces_pull_it_off() {
+    use flextrip::math::Vec2;
+    use flextrip::mbd::{ForceElement, Profile};
+    let mut model = common::model("falling_stop");
+    model.bodies[0].position = [0.0, 0.0];
+    model.stops[0].active = true;
+    let mut sys = model.build().unwrap();
+    let ball = sys.marker_index("ball/P").unwrap();
+    sys.add_force(ForceElement::PointForce {
+        marker: ball,
+        direction: Vec2::new(0.0, 1.0),
+        body_frame: false,
+        profile: Profile::Constant { value: 20.0 },
+    });
+    let k = sys.constraint_index("floor").unwrap();
+    let mut integ = Integrator::new(&mut sys, model.settings.clone()).unwrap();
+    while let Stop::Event { .. } = integ.advance_to(&mut sys, 0.2).unwrap() {}
+    assert_free_rise(integ.state(), k, 0.2);
 }

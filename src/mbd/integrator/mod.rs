@@ -107,6 +107,8 @@ impl Integrator {
             ws: Work::new(n, nc, ne),
         };
         me.make_consistent(p, None, true)?;
+        // a stop given as active whose multiplier already pulls lets go now
+        let released = me.release_pulling(p)?;
         p.events(
             0.0,
             &me.state.q,
@@ -117,6 +119,11 @@ impl Integrator {
         );
         for i in 0..ne {
             me.state.event_sign[i] = sgn(me.ws.g_new[i], 1);
+        }
+        for &k in &released {
+            // its gap sits at the round-off level: the sign comes from the first accepted step
+            me.state.event_sign[k] = 0;
+            me.state.stats.events += 1;
         }
         Ok(me)
     }
@@ -163,6 +170,21 @@ impl Integrator {
         consistent::solve_accelerations(p, st, ws)?;
         st.h_last = 0.0; // restart: no step history
         Ok(())
+    }
+
+    /// Releases the active stops whose multipliers pull (their lift-off functions already start past
+    /// zero and would never fire), re-projecting after each round; returns their event indices.
+    fn release_pulling<P: MbsProblem>(&mut self, p: &mut P) -> Result<Vec<usize>, MbdError> {
+        let mut released = Vec::new();
+        for _ in 0..=self.ws.g_new.len() {
+            let r = p.release_pulling(&self.state.lambda, &mut self.state.topology);
+            if r.is_empty() {
+                break;
+            }
+            self.make_consistent(p, None, true)?;
+            released.extend(r);
+        }
+        Ok(released)
     }
 
     fn save_base(&mut self) {
@@ -424,17 +446,8 @@ impl Integrator {
             // forces may jump (a latch face ends): consistent accelerations and a~ = a
             consistent::solve_accelerations(p, &mut self.state, &mut self.ws)?;
         }
-        // a stop the event left active (or made active) although its multiplier now pulls is
-        // released here: its lift-off function already starts past zero and would never fire
-        let mut released = Vec::new();
-        for _ in 0..=ne {
-            let r = p.release_pulling(&self.state.lambda, &mut self.state.topology);
-            if r.is_empty() {
-                break;
-            }
-            self.make_consistent(p, None, true)?;
-            released.extend(r);
-        }
+        // a stop the event left active (or made active) although its multiplier now pulls
+        let released = self.release_pulling(p)?;
         self.eval_events(p);
         for k in 0..ne {
             let old = self.state.event_sign[k];
