@@ -61,7 +61,10 @@ fn pendulum_period_matches_the_elliptic_integral() {
     let (crossings, _, st) = run(settings, 10.5, true);
     let t_ref = exact_period();
     let n = crossings.len();
-    assert_eq!(n, 11, "one crossing per period, the first at T/4");
+    assert_eq!(
+        n, 11,
+        "one crossing per period, the first at T/4: {crossings:?}"
+    );
     let mean = (crossings[n - 1] - crossings[0]) / (n - 1) as f64;
     let rel = (mean - t_ref).abs() / t_ref;
     println!(

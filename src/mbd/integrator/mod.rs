@@ -449,12 +449,17 @@ impl Integrator {
         // a stop the event left active (or made active) although its multiplier now pulls
         let released = self.release_pulling(p)?;
         self.eval_events(p);
+        // the handled event is across, also where its value is not: handled at the start of the
+        // step, or a round-off short of zero after the step to the located time was taken again
+        // (its Newton iteration starts from another matrix than the one of the location; read from
+        // its sign, the same crossing fired a second time). Not when the topology changed: a stop's
+        // function is then another one (its multiplier instead of its gap), and its sign counts.
+        let across = at_base || !resp.topology_changed;
         for k in 0..ne {
             let old = self.state.event_sign[k];
             let fallback = if k == i { -old } else { old };
-            self.state.event_sign[k] = match (k == i, resp.rearm, at_base) {
+            self.state.event_sign[k] = match (k == i, resp.rearm, across) {
                 (true, true, _) => old,
-                // handled at the start of the step, where its value is not yet across
                 (true, false, true) => -old,
                 _ => sgn(self.ws.g_new[k], fallback),
             };

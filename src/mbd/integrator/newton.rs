@@ -219,18 +219,33 @@ pub(crate) fn try_step<P: MbsProblem>(
             };
             stalled = theta > 0.9 && dq_norm <= 10.0 * set.newton_tol;
         }
-        if it > 0 && dq_norm > 10.0 * set.newton_tol && dq_norm > 0.9 * prev {
+        if it > 0 && dq_norm > 10.0 * set.newton_tol {
             if fresh {
                 if dq_norm > 2.0 * prev {
                     break;
                 }
-            } else {
+            } else if dq_norm > 0.9 * prev || too_slow(dq_norm, prev, set.max_newton - it, set) {
+                // the reused matrix will not get there: rebuild it at this iterate
                 st.newton.valid = false;
             }
         }
         prev = dq_norm;
     }
     Err(StepFail::NoConvergence { stale: !fresh })
+}
+
+/// Whether a linear contraction at the rate of the last correction (`dq` after `prev`, weighted norms)
+/// leaves a remaining error above the rate test's tolerance after the `left` corrections that
+/// remain (Hairer & Wanner, Solving ODEs II, IV.8, Eq. (8.17)). Running out the iterations of a
+/// slowly contracting reused matrix and then retrying the step with a fresh one costs more than
+/// rebuilding it at once.
+fn too_slow(dq: f64, prev: f64, left: usize, set: &Settings) -> bool {
+    let theta = dq / prev;
+    if theta.is_nan() || theta >= 1.0 {
+        return true;
+    }
+    let left = i32::try_from(left).unwrap_or(i32::MAX);
+    dq * theta.powi(left) / (1.0 - theta) > RATE_TOL_FACTOR * set.newton_tol
 }
 
 /// Weighted RMS local error estimate of the positions of the step just taken from `ws.base`.
