@@ -1594,11 +1594,18 @@ impl Mechanism {
                 events.push(MechEvent::LatchReleased(t));
             }
             EventSource::ContactGap(c) if c == self.ix.contact_k => {
+                // the side the gap has crossed to, as the integrator counts it (+1: open): at the
+                // located instant the gap itself sits at the round-off level and can read a hair
+                // on the closed side of a separation (a 20 kA blow-open was logged as a touch)
                 let gap = self.sys.contacts[c]
                     .state(&self.sys.markers, &s.q, &s.v)
                     .gap
                     .value;
-                events.push(if gap > 0.0 {
+                let apart = match s.event_sign.get(index) {
+                    Some(&side) if side != 0 => side > 0,
+                    _ => gap > 0.0,
+                };
+                events.push(if apart {
                     MechEvent::Separated(t)
                 } else {
                     MechEvent::Touched(t)
