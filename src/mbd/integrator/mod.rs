@@ -413,7 +413,7 @@ impl Integrator {
         let mut best = (h, usize::MAX);
         for i in 0..ne {
             if self.ws.triggered[i] {
-                self.ws.cross.copy_from(&self.ws.step_end);
+                self.ws.cross.clone_from(&self.ws.step_end);
                 let tau = self.locate(p, i, h, self.ws.g_base[i], self.ws.g_step[i]);
                 if tau < best.0 || best.1 == usize::MAX {
                     best = (tau, i);

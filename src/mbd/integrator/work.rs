@@ -8,6 +8,7 @@ use crate::mbd::problem::ConstraintEval;
 
 /// The part of the state a step attempt writes: the start of a step (attempts and event location
 /// restart from it), or the end of a converged step kept by the event location.
+#[derive(Clone)]
 pub(crate) struct Snapshot {
     pub t: f64,
     pub q: Vec<f64>,
@@ -41,17 +42,6 @@ impl Snapshot {
         self.a_aux.copy_from_slice(&st.a_aux);
         self.lambda.copy_from_slice(&st.lambda);
         self.residual = residual;
-    }
-
-    /// Copy another snapshot into this one.
-    pub fn copy_from(&mut self, o: &Snapshot) {
-        self.t = o.t;
-        self.q.copy_from_slice(&o.q);
-        self.v.copy_from_slice(&o.v);
-        self.a.copy_from_slice(&o.a);
-        self.a_aux.copy_from_slice(&o.a_aux);
-        self.lambda.copy_from_slice(&o.lambda);
-        self.residual = o.residual;
     }
 
     /// Copy the snapshot back into `st`; returns the residual it was taken with.
