@@ -45,34 +45,49 @@ impl MagneticCircuit {
     /// iteration on the iron field strength; the residual is monotone, so the root is unique.
     #[must_use]
     pub fn flux_density(&self, i: f64, gap: f64) -> f64 {
+        self.solve_field(i, gap).0
+    }
+
+    /// [`MagneticCircuit::flux_density`] and the number of Newton iterations it took.
+    fn solve_field(&self, i: f64, gap: f64) -> (f64, usize) {
         let mmf = self.turns * i.abs();
         if mmf == 0.0 {
-            return 0.0;
+            return (0.0, 0);
         }
         let gap = gap.max(0.0);
         let resid = |h: f64| 2.0 * gap * self.iron_b(h) / MU0 + self.iron_length * h - mmf;
         // H in [0, mmf / l_Fe]: at the upper end the iron alone takes all of the mmf.
         let (mut lo, mut hi) = (0.0, mmf / self.iron_length);
         let mut h = (mmf / (self.iron_length + 2.0 * gap * self.mu_r)).min(hi);
+        let mut iterations = 0;
         for _ in 0..100 {
+            iterations += 1;
             let r = resid(h);
+            if r == 0.0 {
+                break;
+            }
             if r > 0.0 {
                 hi = h;
             } else {
                 lo = h;
             }
             let dr = 2.0 * gap * self.iron_db_dh(h) / MU0 + self.iron_length;
-            let mut next = h - r / dr;
-            if !(next > lo && next < hi) {
-                next = 0.5 * (lo + hi);
-            }
-            if (next - h).abs() <= 1e-14 * hi.max(1.0) {
-                h = next;
+            let newton = h - r / dr;
+            // converged when the Newton correction is below the tolerance, tested before the
+            // bracket: a correction at round-off lands on the bracket's end just moved to h, and the
+            // bisection that a step outside the bracket falls back to would then leave the root
+            // (it took some 50 halvings to come back)
+            if (newton - h).abs() <= 1e-14 * hi.max(1.0) {
+                h = newton;
                 break;
             }
-            h = next;
+            h = if newton > lo && newton < hi {
+                newton
+            } else {
+                0.5 * (lo + hi)
+            };
         }
-        self.iron_b(h).copysign(i)
+        (self.iron_b(h).copysign(i), iterations)
     }
 
     /// Pull F_em on the armature, N, Eq. (10) for both pole faces: 2 B^2 S / (2 mu0).
@@ -120,6 +135,29 @@ mod tests {
         // Ampere's law holds at the solution
         let h = (20e3 - 2.0 * 5e-5 * b / MU0) / 0.06;
         assert!((c.iron_b(h) - b).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_field_converges_in_a_few_newton_iterations_over_the_working_range() {
+        // currents up to 40 kA and gaps from closed to wide open; the residual is concave, so Newton
+        // from the linear-iron estimate converges monotonically: a handful of iterations, not the
+        // ~50 halvings of a bisection. Ampere's law must hold at every solution.
+        let c = core();
+        let mut worst = 0;
+        for ki in 0..60 {
+            let i = 10.0 * 1.15_f64.powi(ki);
+            for kg in 0..40 {
+                let g = 2e-5 * 1.15_f64.powi(kg);
+                let (b, it) = c.solve_field(i, g);
+                worst = worst.max(it);
+                let h = (i - 2.0 * g * b / MU0) / 0.06;
+                assert!(
+                    (c.iron_b(h) - b).abs() <= 1e-9 * b.abs().max(1e-3),
+                    "i {i} A, gap {g} m: B {b} T"
+                );
+            }
+        }
+        assert!(worst <= 10, "{worst} iterations");
     }
 
     #[test]
