@@ -5,7 +5,7 @@
 //! slider-crank, and on flexible bodies: the spin-up beam and the flexible slider-crank (with
 //! gravity switched on to exercise the gravity tangents of the deformed bodies) and `flex_zoo`
 //! (every element on FE-node markers; its circle contact is penetrated at the test state, its line
-//! contact is not). Tolerance: 1e-6 relative to the largest entry plus the round-off floor of the
+//! contact is not), and a block sliding with friction on a penetrated floor (`friction_slider`). Tolerance: 1e-6 relative to the largest entry plus the round-off floor of the
 //! central differences (step 1e-6).
 
 mod common;
@@ -157,6 +157,13 @@ fn check(name: &str, gravity: Option<[f64; 2]>) {
 #[test]
 fn analytic_jacobians_match_finite_differences_on_the_element_zoo() {
     check("jacobian_zoo", None);
+}
+
+#[test]
+fn analytic_jacobians_match_finite_differences_on_a_sliding_friction_contact() {
+    // the friction force follows the normal force: without its dF_n/dq and dF_n/dv the tangents
+    // miss mu tanh(v_t / v_reg) of the contact stiffness and damping
+    check("friction_slider", None);
 }
 
 #[test]

@@ -214,8 +214,10 @@ impl Contact {
         (fnrm, d_el * (1.0 + chi * delta_dot), el * chi)
     }
 
-    /// Add the contact forces into `f`, and K = -dQ/dq, C = -dQ/dv (normal part and friction damping;
-    /// an approximation used only in the Newton matrix) when `jac` is given.
+    /// Add the contact forces into `f`, and K = -dQ/dq, C = -dQ/dv (normal part, friction damping and
+    /// the friction's dependence on the normal force; the derivatives of the face ramp and of the
+    /// friction direction are left out: an approximation used only in the Newton matrix) when `jac`
+    /// is given.
     pub fn add(
         &self,
         markers: &[Marker],
@@ -270,6 +272,13 @@ impl Contact {
                 let th = (vt / self.friction_speed).tanh();
                 let s = self.friction * fnrm * (1.0 - th * th) / self.friction_speed;
                 pm.scatter_outer(&gt, &gt, s, n, cm);
+                // the friction force follows the normal force: F_t = -mu F_n th along gt, with
+                // dF_n/dq = -dfd grad(gap) and dF_n/dv = -dfdd grad(gap); on a stiff face this
+                // coupling dominates the tangent (without it a fresh Newton matrix contracted only
+                // by about 0.35 per iteration while the latch slid on T)
+                let mu_th = self.friction * th;
+                pm.scatter_outer(&gt, &cs.gap.grad, -mu_th * dfd, n, km);
+                pm.scatter_outer(&gt, &cs.gap.grad, -mu_th * dfdd, n, cm);
             }
         }
     }
