@@ -1652,13 +1652,11 @@ impl Mechanism {
             return;
         }
         let s = self.integ.state();
-        let n = s.v.len();
-        let mut m = vec![0.0; n * n];
-        self.sys.mass(&s.q, &mut m);
-        let ke: f64 = 0.5
-            * (0..n)
-                .map(|r| s.v[r] * (0..n).map(|c| m[r * n + c] * s.v[c]).sum::<f64>())
-                .sum::<f64>();
+        // kinetic energy 1/2 v.(M v) with M v block by block: forming, zeroing and multiplying the
+        // dense 54 x 54 mass matrix here, once per doStep, was 3.5 % of a trip's instructions
+        let mut mv = vec![0.0; s.v.len()];
+        self.sys.mass_times(&s.q, &s.v, &mut mv);
+        let ke: f64 = 0.5 * s.v.iter().zip(&mv).map(|(v, p)| v * p).sum::<f64>();
         if ke > REST_ENERGY {
             self.st.quiet_since = -1.0;
             return;
