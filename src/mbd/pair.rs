@@ -50,8 +50,14 @@ pub fn of_separation(
         value,
         ..Local::default()
     };
+    // a function linear in d (joint rows, projections) has hd = 0: its Hessian is only the two
+    // rotation terms below, and the 36 products of J^T hd J would all be zero
+    let linear = hd == [0.0; 4];
     for a in 0..6 {
         out.grad[a] = gd.dot(&j[a]);
+        if linear {
+            continue;
+        }
         let hj = Vec2::new(
             hd[0] * j[a].x + hd[1] * j[a].y,
             hd[2] * j[a].x + hd[3] * j[a].y,
