@@ -5,8 +5,9 @@
 //! slider-crank, and on flexible bodies: the spin-up beam and the flexible slider-crank (with
 //! gravity switched on to exercise the gravity tangents of the deformed bodies) and `flex_zoo`
 //! (every element on FE-node markers; its circle contact is penetrated at the test state, its line
-//! contact is not), and a block sliding with friction on a penetrated floor (`friction_slider`). Tolerance: 1e-6 relative to the largest entry plus the round-off floor of the
-//! central differences (step 1e-6).
+//! contact is not), and a block sliding with friction on a penetrated floor (`friction_slider`).
+//! Tolerance: 1e-6 relative to the largest entry plus the round-off floor of the central differences
+//! (step 1e-6).
 
 mod common;
 

@@ -1653,7 +1653,7 @@ impl Mechanism {
         }
         let s = self.integ.state();
         // kinetic energy 1/2 v.(M v) with M v block by block: forming, zeroing and multiplying the
-        // dense 54 x 54 mass matrix here, once per doStep, was 3.5 % of a trip's instructions
+        // dense 54 x 54 mass matrix here, once per doStep, was 3 % of a trip's instructions
         let mut mv = vec![0.0; s.v.len()];
         self.sys.mass_times(&s.q, &s.v, &mut mv);
         let ke: f64 = 0.5 * s.v.iter().zip(&mv).map(|(v, p)| v * p).sum::<f64>();

@@ -273,9 +273,8 @@ impl Contact {
                 let s = self.friction * fnrm * (1.0 - th * th) / self.friction_speed;
                 pm.scatter_outer(&gt, &gt, s, n, cm);
                 // the friction force follows the normal force: F_t = -mu F_n th along gt, with
-                // dF_n/dq = -dfd grad(gap) and dF_n/dv = -dfdd grad(gap); on a stiff face this
-                // coupling dominates the tangent (without it a fresh Newton matrix contracted only
-                // by about 0.35 per iteration while the latch slid on T)
+                // dF_n/dq = -dfd grad(gap) and dF_n/dv = -dfdd grad(gap); on a stiff face this is
+                // mu th times the contact stiffness, far more than the friction's other derivatives
                 let mu_th = self.friction * th;
                 pm.scatter_outer(&gt, &cs.gap.grad, -mu_th * dfd, n, km);
                 pm.scatter_outer(&gt, &cs.gap.grad, -mu_th * dfdd, n, cm);
