@@ -38,6 +38,10 @@ pub struct ConstraintEval {
     pub scale: Vec<f64>,
     /// d(Psi_q^T lambda)/dq, n_q x n_q, for the lambda passed in (zero when none).
     pub hess_lambda: Vec<f64>,
+    /// Whether [`MbsProblem::constraints`] is to fill `gamma` (default true). The Newton
+    /// iteration of a step needs only Psi and Psi_q and clears it for its evaluations; a problem
+    /// may then leave `gamma` as it is.
+    pub with_gamma: bool,
 }
 
 impl ConstraintEval {
@@ -52,6 +56,7 @@ impl ConstraintEval {
             active: vec![false; nc],
             scale: vec![1.0; nc],
             hess_lambda: vec![0.0; nq * nq],
+            with_gamma: true,
         }
     }
 

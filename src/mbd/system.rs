@@ -821,12 +821,18 @@ impl MbsProblem for System {
             let pm = PairMap::at(&self.markers[c.mi], &self.markers[c.mj], q, v);
             let (si, sj) = pm.states();
             c.eval_states(si, sj, t, &mut rows[..nr]);
-            let vl = pm.velocity();
+            let vl = if out.with_gamma {
+                pm.velocity()
+            } else {
+                [0.0; 6]
+            };
             for (kr, row) in rows[..nr].iter().enumerate() {
                 let r = r0 + kr;
                 out.phi[r] = row.f.value;
                 out.phi_t[r] = row.phi_t;
-                out.gamma[r] = -row.f.quad(&vl) - pm.bias_rate(&row.f.grad) - row.phi_tt;
+                if out.with_gamma {
+                    out.gamma[r] = -row.f.quad(&vl) - pm.bias_rate(&row.f.grad) - row.phi_tt;
+                }
                 out.active[r] = on;
                 out.scale[r] = if c.row_is_length(kr) {
                     self.length_scale

@@ -115,7 +115,9 @@ pub(crate) fn try_step<P: MbsProblem>(
         let need = !st.newton.valid || set.jacobian == JacobianStrategy::RefreshEveryIteration;
         let lam = if need { Some(&st.lambda[..]) } else { None };
         // constraints first: the convergence test needs only them, the forces only when iterating on
+        ws.ce.with_gamma = false;
         p.constraints(t1, &st.q, &st.v, lam, &st.topology, &mut ws.ce);
+        ws.ce.with_gamma = true;
         let res = ws.ce.scaled_residual();
         let converged = dq_norm <= set.newton_tol
             || dq_norm * eta <= RATE_TOL_FACTOR * set.newton_tol
