@@ -165,15 +165,29 @@ impl Local {
 pub struct PairMap<'a> {
     m: [&'a Marker; 2],
     s: [MarkerState; 2],
+    /// The first [`CACHED_MODES`] modal columns of each side, computed once: every scatter
+    /// (and each row and column of the matrix scatters) goes over them again.
+    modal: [[[f64; 3]; CACHED_MODES]; 2],
 }
+
+/// Modal columns per marker kept in a [`PairMap`] (the default mechanism's bodies have 4 to 7
+/// modes); further ones are computed where used.
+const CACHED_MODES: usize = 8;
 
 impl<'a> PairMap<'a> {
     /// The map for markers `mi`, `mj` evaluated at `si`, `sj`.
     #[must_use]
     pub fn new(mi: &'a Marker, si: MarkerState, mj: &'a Marker, sj: MarkerState) -> Self {
+        let mut modal = [[[0.0; 3]; CACHED_MODES]; 2];
+        for (k, (m, s)) in [(mi, &si), (mj, &sj)].into_iter().enumerate() {
+            for (j, col) in modal[k].iter_mut().enumerate().take(m.modes()) {
+                *col = m.modal_column(s, j);
+            }
+        }
         Self {
             m: [mi, mj],
             s: [si, sj],
+            modal,
         }
     }
 
@@ -198,6 +212,7 @@ impl<'a> PairMap<'a> {
                 0 => [1.0, 0.0, 0.0],
                 1 => [0.0, 1.0, 0.0],
                 2 => [0.0, 0.0, 1.0],
+                _ if c - 3 < CACHED_MODES => self.modal[k][c - 3],
                 _ => m.modal_column(&self.s[k], c - 3),
             };
             (m.first_dof + c, col)
