@@ -158,22 +158,32 @@ pub(crate) fn try_step<P: MbsProblem>(
             p.mass(&st.q, &mut ws.mass);
             p.force_jacobians(t1, &st.q, &st.v, &st.topology, &mut ws.k, &mut ws.c);
             let (cs, ks) = (gp / bp, 1.0 / bp);
-            for i in 0..n {
-                for j in 0..n {
-                    let ij = i * n + j;
-                    ws.mat[i * nt + j] =
-                        ws.mass[ij] + cs * ws.c[ij] + ks * (ws.k[ij] + ws.ce.hess_lambda[ij]);
+            let ce = &ws.ce;
+            // row by row over slices (no index arithmetic or bounds checks in the inner loops)
+            for (i, row) in ws.mat.chunks_exact_mut(nt).take(n).enumerate() {
+                let (a, jt) = row.split_at_mut(n);
+                let span = i * n..(i + 1) * n;
+                let terms = ws.mass[span.clone()]
+                    .iter()
+                    .zip(&ws.c[span.clone()])
+                    .zip(&ws.k[span.clone()])
+                    .zip(&ce.hess_lambda[span]);
+                for (x, (((m, c), k), hl)) in a.iter_mut().zip(terms) {
+                    *x = m + cs * c + ks * (k + hl);
+                }
+                for (r, x) in jt.iter_mut().enumerate() {
+                    *x = if ce.active[r] { ce.jac[r * n + i] } else { 0.0 };
                 }
             }
-            for r in 0..nc {
-                let on = ws.ce.active[r];
-                for i in 0..n {
-                    let j = if on { ws.ce.jac[r * n + i] } else { 0.0 };
-                    ws.mat[i * nt + n + r] = j;
-                    ws.mat[(n + r) * nt + i] = j;
-                }
-                for c in 0..nc {
-                    ws.mat[(n + r) * nt + n + c] = if !on && c == r { 1.0 } else { 0.0 };
+            for (r, row) in ws.mat.chunks_exact_mut(nt).skip(n).enumerate() {
+                let (j, d) = row.split_at_mut(n);
+                if ce.active[r] {
+                    j.copy_from_slice(&ce.jac[r * n..(r + 1) * n]);
+                    d.fill(0.0);
+                } else {
+                    j.fill(0.0);
+                    d.fill(0.0);
+                    d[r] = 1.0;
                 }
             }
             st.newton
