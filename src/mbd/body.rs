@@ -125,10 +125,19 @@ impl Marker {
                 bias: Vec2::zeros(),
             };
         }
+        self.eval_with(q, v, rot(q[self.first_dof + 2]))
+    }
+
+    /// [`Marker::eval`] on a body with its frame rotation `a` = A(theta) already evaluated (the
+    /// system evaluates each body's once per configuration: a body carries many markers).
+    #[must_use]
+    pub fn eval_with(&self, q: &[f64], v: &[f64], a: Mat2) -> MarkerState {
+        if self.body.is_none() {
+            return self.eval(q, v);
+        }
         let k = self.first_dof;
         let theta = q[k + 2];
         let theta_dot = v[k + 2];
-        let a = rot(theta);
         match &self.flex {
             None => {
                 let w = a * self.point;

@@ -227,9 +227,21 @@ impl Contact {
         f: &mut [f64],
         jac: Option<(usize, &mut [f64], &mut [f64])>,
     ) {
+        let (si, sj) = (markers[self.mi].eval(q, v), markers[self.mj].eval(q, v));
+        self.add_states(markers, si, sj, impact_speed, f, jac);
+    }
+
+    /// [`Contact::add`] with markers i and j already evaluated at (q, v) (`si`, `sj`).
+    pub fn add_states(
+        &self,
+        markers: &[Marker],
+        si: MarkerState,
+        sj: MarkerState,
+        impact_speed: f64,
+        f: &mut [f64],
+        jac: Option<(usize, &mut [f64], &mut [f64])>,
+    ) {
         let (a, b) = (&markers[self.mi], &markers[self.mj]);
-        let si = a.eval(q, v);
-        let sj = b.eval(q, v);
         let cs = self.state_of(&si, &sj);
         let w = self.face_factor(cs.s);
         if cs.gap.value >= 0.0 || w == 0.0 {

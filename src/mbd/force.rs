@@ -3,7 +3,7 @@
 //! spring-dampers with free length and preload, constant or tabulated point forces and torques, and the
 //! [`ForceCallback`] trait through which electromagnetic, electrodynamic and thermal loads enter.
 
-use super::body::Marker;
+use super::body::{Marker, MarkerState};
 use super::pair::{self, Local, PairMap};
 use super::profile::Profile;
 use crate::math::{Vec2, cross, perp};
@@ -131,6 +131,23 @@ impl ForceElement {
         f: &mut [f64],
         jac: Option<(usize, &mut [f64], &mut [f64])>,
     ) {
+        let state = |i: usize| markers[i].eval(q, v);
+        self.add_with(markers, body_dofs, t, &state, v, f, jac);
+    }
+
+    /// [`ForceElement::add`] with the states of the markers at (q, v) from `state` (marker index
+    /// -> [`MarkerState`]).
+    #[allow(clippy::too_many_arguments)]
+    pub fn add_with(
+        &self,
+        markers: &[Marker],
+        body_dofs: &[usize],
+        t: f64,
+        state: &dyn Fn(usize) -> MarkerState,
+        v: &[f64],
+        f: &mut [f64],
+        jac: Option<(usize, &mut [f64], &mut [f64])>,
+    ) {
         match self {
             ForceElement::Spring {
                 mi,
@@ -149,7 +166,7 @@ impl ForceElement {
                 preload,
             } => {
                 let (a, b) = (&markers[*mi], &markers[*mj]);
-                let (si, sj) = (a.eval(q, v), b.eval(q, v));
+                let (si, sj) = (state(*mi), state(*mj));
                 let l = if matches!(self, ForceElement::Spring { .. }) {
                     pair::distance(&si, &sj, *free_length).0
                 } else {
@@ -180,7 +197,7 @@ impl ForceElement {
             } => {
                 let m = &markers[*marker];
                 let Some(k0) = m.dof() else { return };
-                let s = m.eval(q, v);
+                let s = state(*marker);
                 let mag = profile.eval(t).0;
                 let fw = if *body_frame {
                     s.rot * direction * mag

@@ -2,7 +2,7 @@
 //! switches, implementing [`MbsProblem`] (Eq. (6) with the variable-topology split of Eq. (7) and the
 //! event functions of Eq. (8)). Holds data only; the integrator owns its state and workspaces.
 
-use super::body::{FlexNode, Marker, RigidBody};
+use super::body::{FlexNode, Marker, MarkerState, RigidBody};
 use super::contact::{Contact, StopData};
 use super::error::MbdError;
 use super::force::{ForceCallback, ForceElement};
@@ -10,7 +10,7 @@ use super::joint::{Constraint, ConstraintKind, Row};
 use super::pair::PairMap;
 use super::problem::{ConstraintEval, Direction, EventResponse, MbsProblem, Topology, row_dot};
 use crate::flex::ReducedBody;
-use crate::math::{DMat, Vec2, cross, perp, rot};
+use crate::math::{DMat, Mat2, Vec2, cross, perp, rot};
 use std::cell::RefCell;
 use std::sync::Arc;
 
@@ -157,9 +157,29 @@ pub struct System {
     events: Vec<EventSource>,
     length_scale: f64,
     scratch: Vec<f64>,
+    /// Frame rotations A(theta) of the bodies at the configuration being evaluated.
+    frames: RefCell<Vec<Mat2>>,
 }
 
 impl System {
+    /// The frame rotations of the bodies at positions `q`, evaluated once for all the markers of an
+    /// evaluation of the forces, constraints or events (the values of [`Marker::eval`]).
+    fn frames_at(&self, q: &[f64]) -> std::cell::RefMut<'_, Vec<Mat2>> {
+        let mut fr = self.frames.borrow_mut();
+        fr.clear();
+        fr.extend(self.body_dofs.iter().map(|&d| rot(q[d + 2])));
+        fr
+    }
+
+    /// State of marker `i` at (q, v) with the body rotations `frames` of [`System::frames_at`].
+    fn marker_state(&self, frames: &[Mat2], i: usize, q: &[f64], v: &[f64]) -> MarkerState {
+        let m = &self.markers[i];
+        match m.body {
+            Some(b) => m.eval_with(q, v, frames[b]),
+            None => m.eval(q, v),
+        }
+    }
+
     /// An empty system under gravity `gravity` (m/s^2).
     #[must_use]
     pub fn new(gravity: Vec2) -> Self {
@@ -185,6 +205,7 @@ impl System {
             events: Vec::new(),
             length_scale: 1e-3,
             scratch: Vec::new(),
+            frames: RefCell::new(Vec::new()),
         }
     }
 
@@ -606,8 +627,12 @@ impl System {
         cm[th * n + th] += dj;
     }
 
+    /// Event function i at (t, q, v, lambda), with the body rotations `frames` at q
+    /// ([`System::frames_at`]).
+    #[allow(clippy::too_many_arguments)]
     fn event_value(
         &self,
+        frames: &[Mat2],
         i: usize,
         t: f64,
         q: &[f64],
@@ -615,23 +640,23 @@ impl System {
         lambda: &[f64],
         topo: &Topology,
     ) -> f64 {
+        let state = |m: usize| self.marker_state(frames, m, q, v);
+        let contact = |c: usize| {
+            let ct = &self.contacts[c];
+            ct.state_of(&state(ct.mi), &state(ct.mj))
+        };
         match self.events[i] {
-            EventSource::ContactGap(c) => self.contacts[c].state(&self.markers, q, v).gap.value,
-            EventSource::FaceStart(c) => {
-                let ct = &self.contacts[c];
-                ct.state(&self.markers, q, v).s - ct.face.map_or(0.0, |f| f.0)
-            }
-            EventSource::FaceEnd(c) => {
-                let ct = &self.contacts[c];
-                ct.face.map_or(0.0, |f| f.1) - ct.state(&self.markers, q, v).s
-            }
+            EventSource::ContactGap(c) => contact(c).gap.value,
+            EventSource::FaceStart(c) => contact(c).s - self.contacts[c].face.map_or(0.0, |f| f.0),
+            EventSource::FaceEnd(c) => self.contacts[c].face.map_or(0.0, |f| f.1) - contact(c).s,
             EventSource::Stop(s) => {
                 let k = self.stops[s].constraint;
                 if topo.active[k] {
                     -lambda[self.row_start[k]]
                 } else {
+                    let c = &self.constraints[k];
                     let mut rows = [Row::default(); 1];
-                    self.constraints[k].eval(&self.markers, t, q, v, &mut rows);
+                    c.eval_states(&state(c.mi), &state(c.mj), t, &mut rows);
                     rows[0].f.value
                 }
             }
@@ -642,7 +667,7 @@ impl System {
                     marker,
                     axis,
                     level,
-                } => self.markers[marker].eval(q, v).r[axis] - level,
+                } => state(marker).r[axis] - level,
             },
         }
     }
@@ -722,12 +747,16 @@ impl MbsProblem for System {
         for p in &self.flex {
             self.add_flex_forces(p, q, v, f);
         }
+        let fr = self.frames_at(q);
+        let state = |i: usize| self.marker_state(&fr, i, q, v);
         for fe in &self.forces {
-            fe.add(&self.markers, &self.body_dofs, t, q, v, f, None);
+            fe.add_with(&self.markers, &self.body_dofs, t, &state, v, f, None);
         }
         for (c, ct) in self.contacts.iter().enumerate() {
-            ct.add(&self.markers, q, v, topo.impact_speed[c], f, None);
+            let (si, sj) = (state(ct.mi), state(ct.mj));
+            ct.add_states(&self.markers, si, sj, topo.impact_speed[c], f, None);
         }
+        drop(fr);
         for cb in &mut self.callbacks {
             cb.add_forces(t, q, v, f);
         }
@@ -748,12 +777,14 @@ impl MbsProblem for System {
         // the forces computed alongside are discarded; the buffer is allocated on first use only
         let mut f = std::mem::take(&mut self.scratch);
         f.resize(n, 0.0);
+        let fr = self.frames_at(q);
+        let state = |i: usize| self.marker_state(&fr, i, q, v);
         for fe in &self.forces {
-            fe.add(
+            fe.add_with(
                 &self.markers,
                 &self.body_dofs,
                 t,
-                q,
+                &state,
                 v,
                 &mut f,
                 Some((n, &mut *k, &mut *c)),
@@ -763,15 +794,17 @@ impl MbsProblem for System {
             self.add_flex_jacobians(p, q, v, n, k, c);
         }
         for (ci, ct) in self.contacts.iter().enumerate() {
-            ct.add(
+            let (si, sj) = (state(ct.mi), state(ct.mj));
+            ct.add_states(
                 &self.markers,
-                q,
-                v,
+                si,
+                sj,
                 topo.impact_speed[ci],
                 &mut f,
                 Some((n, &mut *k, &mut *c)),
             );
         }
+        drop(fr);
         for cb in &mut self.callbacks {
             cb.add_jacobians(t, q, v, k, c);
         }
@@ -808,6 +841,7 @@ impl MbsProblem for System {
             }
         }
         let mut rows = [Row::default(); 3];
+        let fr = self.frames_at(q);
         for (k, c) in self.constraints.iter().enumerate() {
             let r0 = self.row_start[k];
             let nr = c.rows();
@@ -818,7 +852,11 @@ impl MbsProblem for System {
                     out.jac[r * n + cols.start..r * n + cols.end].fill(0.0);
                 }
             }
-            let pm = PairMap::at(&self.markers[c.mi], &self.markers[c.mj], q, v);
+            let (si, sj) = (
+                self.marker_state(&fr, c.mi, q, v),
+                self.marker_state(&fr, c.mj, q, v),
+            );
+            let pm = PairMap::new(&self.markers[c.mi], si, &self.markers[c.mj], sj);
             let (si, sj) = pm.states();
             c.eval_states(si, sj, t, &mut rows[..nr]);
             let vl = if out.with_gamma {
@@ -848,8 +886,9 @@ impl MbsProblem for System {
     }
 
     fn events(&self, t: f64, q: &[f64], v: &[f64], lambda: &[f64], topo: &Topology, g: &mut [f64]) {
+        let fr = self.frames_at(q);
         for (i, gi) in g.iter_mut().enumerate().take(self.events.len()) {
-            *gi = self.event_value(i, t, q, v, lambda, topo);
+            *gi = self.event_value(&fr, i, t, q, v, lambda, topo);
         }
     }
 
