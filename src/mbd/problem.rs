@@ -133,6 +133,48 @@ pub fn row_dot(n: usize, cols: Range<usize>, mut term: impl FnMut(usize) -> f64)
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + rest
 }
 
+/// The product of a diagonal block of an n x n matrix with `a`: `out[r]` = [`row_dot`] of row
+/// `first + r` over the block's columns `first..first + nb`, bit for bit, for the block given by its
+/// columns (`col(c)`: column c, nb entries). The block is read column by column, once (for blocks of
+/// up to 16 rows; larger ones go row by row through [`row_dot`]).
+pub fn block_times<'a>(
+    n: usize,
+    first: usize,
+    nb: usize,
+    col: impl Fn(usize) -> &'a [f64],
+    a: &[f64],
+    out: &mut [f64],
+) {
+    const MAX: usize = 16;
+    if nb > MAX {
+        for (r, o) in out[..nb].iter_mut().enumerate() {
+            *o = row_dot(n, first..first + nb, |j| col(j - first)[r] * a[j]);
+        }
+        return;
+    }
+    // the partial sums of row_dot, row by row: by column index mod 4 up to the last full group of
+    // four, the rest in order
+    let full = n - n % 4;
+    let mut acc = [[0.0; 4]; MAX];
+    let mut rest = [0.0; MAX];
+    for c in 0..nb {
+        let j = first + c;
+        let (m, aj) = (&col(c)[..nb], a[j]);
+        if j < full {
+            for (s, x) in acc.iter_mut().zip(m) {
+                s[j % 4] += x * aj;
+            }
+        } else {
+            for (s, x) in rest.iter_mut().zip(m) {
+                *s += x * aj;
+            }
+        }
+    }
+    for (r, o) in out[..nb].iter_mut().enumerate() {
+        *o = (acc[r][0] + acc[r][1]) + (acc[r][2] + acc[r][3]) + rest[r];
+    }
+}
+
 /// A planar multibody problem in the form of Eq. (6)-(8).
 pub trait MbsProblem {
     /// Number of generalized coordinates n_q.
@@ -204,5 +246,41 @@ pub trait MbsProblem {
     /// the events of the released constraints; the default has no unilateral constraints.
     fn release_pulling(&mut self, _lambda: &[f64], _topo: &mut Topology) -> Vec<usize> {
         Vec::new()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn block_times_is_row_dot_bit_for_bit() {
+        // random blocks (seeded LCG) of 1 to 20 rows at every offset of n = 13 and n = 54: the
+        // block read by columns gives each row's row_dot exactly, also where the block straddles
+        // the last full group of four and above the 16 rows of the column-wise path
+        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut rnd = move || {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for n in [13, 54] {
+            let a: Vec<f64> = (0..n).map(|_| rnd() * 1e3).collect();
+            for nb in 1..=20.min(n) {
+                for first in 0..=n - nb {
+                    let cols: Vec<Vec<f64>> =
+                        (0..nb).map(|_| (0..nb).map(|_| rnd()).collect()).collect();
+                    let mut out = vec![0.0; nb];
+                    block_times(n, first, nb, |c| &cols[c], &a, &mut out);
+                    for (r, x) in out.iter().enumerate() {
+                        let want = row_dot(n, first..first + nb, |j| cols[j - first][r] * a[j]);
+                        assert_eq!(
+                            x.to_bits(),
+                            want.to_bits(),
+                            "n {n} nb {nb} first {first} row {r}"
+                        );
+                    }
+                }
+            }
+        }
     }
 }

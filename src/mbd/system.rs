@@ -8,7 +8,9 @@ use super::error::MbdError;
 use super::force::{ForceCallback, ForceElement};
 use super::joint::{Constraint, ConstraintKind, Row};
 use super::pair::PairMap;
-use super::problem::{ConstraintEval, Direction, EventResponse, MbsProblem, Topology, row_dot};
+use super::problem::{
+    ConstraintEval, Direction, EventResponse, MbsProblem, Topology, block_times, row_dot,
+};
 use crate::flex::ReducedBody;
 use crate::math::{DMat, Mat2, Vec2, cross, perp, rot};
 use std::cell::RefCell;
@@ -725,9 +727,14 @@ impl MbsProblem for System {
         for (k, b) in self.bodies.iter().enumerate() {
             let i = self.body_dofs[k];
             let flex = self.with_flex_mass(k, q, |nb, block| {
-                for r in 0..nb {
-                    out[i + r] = row_dot(n, i..i + nb, |j| block[(r, j - i)] * a[j]);
-                }
+                block_times(
+                    n,
+                    i,
+                    nb,
+                    |c| &block.col_as_slice(c)[..nb],
+                    a,
+                    &mut out[i..i + nb],
+                );
             });
             if flex.is_none() {
                 for (r, m) in [b.mass, b.mass, b.inertia].into_iter().enumerate() {
