@@ -185,30 +185,29 @@ impl ReducedBody {
         let k = self.mode_count();
         let a = rot(theta);
         let ass = a * perp(self.first_moment(q));
-        out[(0, 0)] = inv.mass;
-        out[(1, 1)] = inv.mass;
-        out[(0, 1)] = 0.0;
-        out[(1, 0)] = 0.0;
-        out[(2, 2)] = self.polar_moment(q);
-        for r in 0..2 {
-            out[(r, 2)] = ass[r];
-            out[(2, r)] = ass[r];
+        let polar = self.polar_moment(q);
+        // column by column (faer stores columns contiguously): the frame columns get their first
+        // three rows here and their modal rows in the loop below, with the symmetric entries
+        let frame = [
+            [inv.mass, 0.0, ass[0]],
+            [0.0, inv.mass, ass[1]],
+            [ass[0], ass[1], polar],
+        ];
+        for (c, top) in frame.iter().enumerate() {
+            out.col_as_slice_mut(c)[..3].copy_from_slice(top);
         }
         for j in 0..k {
             let ae = a * Vec2::new(inv.modal_first_moment[0][j], inv.modal_first_moment[1][j]);
             let mut g = inv.rotation_coupling[j];
             for (i, qi) in q.iter().enumerate() {
-                g += inv.coriolis[(j, i)] * qi;
+                g += inv.coriolis.col_as_slice(i)[j] * qi;
             }
-            for r in 0..2 {
-                out[(r, 3 + j)] = ae[r];
-                out[(3 + j, r)] = ae[r];
-            }
-            out[(2, 3 + j)] = g;
-            out[(3 + j, 2)] = g;
-            for i in 0..k {
-                out[(3 + i, 3 + j)] = inv.modal_mass[(i, j)];
-            }
+            out.col_as_slice_mut(0)[3 + j] = ae[0];
+            out.col_as_slice_mut(1)[3 + j] = ae[1];
+            out.col_as_slice_mut(2)[3 + j] = g;
+            let col = &mut out.col_as_slice_mut(3 + j)[..3 + k];
+            col[..3].copy_from_slice(&[ae[0], ae[1], g]);
+            col[3..].copy_from_slice(&inv.modal_mass.col_as_slice(j)[..k]);
         }
     }
 
