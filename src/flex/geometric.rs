@@ -175,15 +175,22 @@ impl GeometricStiffness {
     /// (N, one per node-force case; missing ones count as zero). Allocation-free.
     pub fn assemble(&self, omega: f64, accel: Vec2, forces: &[f64], out: &mut DMat) {
         let k = self.centrifugal.nrows();
-        for i in 0..k {
-            for j in 0..k {
-                let mut v = omega * omega * self.centrifugal[(i, j)]
-                    + accel.x * self.acceleration[0][(i, j)]
-                    + accel.y * self.acceleration[1][(i, j)];
-                for (c, f) in self.node_forces.iter().zip(forces) {
-                    v += f * c.matrix[(i, j)];
+        // column by column over slices (faer stores columns contiguously); every entry is the
+        // same sum as before
+        for j in 0..k {
+            let (kc, kx, ky) = (
+                &self.centrifugal.col_as_slice(j)[..k],
+                &self.acceleration[0].col_as_slice(j)[..k],
+                &self.acceleration[1].col_as_slice(j)[..k],
+            );
+            let o = &mut out.col_as_slice_mut(j)[..k];
+            for i in 0..k {
+                o[i] = omega * omega * kc[i] + accel.x * kx[i] + accel.y * ky[i];
+            }
+            for (c, f) in self.node_forces.iter().zip(forces) {
+                for (x, m) in o.iter_mut().zip(&c.matrix.col_as_slice(j)[..k]) {
+                    *x += f * m;
                 }
-                out[(i, j)] = v;
             }
         }
     }
