@@ -79,10 +79,6 @@ pub struct MarkerState {
     pub bias: Vec2,
 }
 
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
 impl Marker {
     /// First generalized coordinate index of the carrying body, if any.
     #[must_use]
@@ -156,15 +152,29 @@ impl Marker {
             Some(f) => {
                 let m = f.rotation.len();
                 let (qm, vm) = (&q[k + 3..k + 3 + m], &v[k + 3..k + 3 + m]);
-                let u =
-                    self.point + Vec2::new(dot(&f.translation[0], qm), dot(&f.translation[1], qm));
-                let udot = a * Vec2::new(dot(&f.translation[0], vm), dot(&f.translation[1], vm));
+                // the six modal sums in one pass, each in the order (and from the -0.0) of
+                // `Iterator::sum`: translation x, y and slope against q and q_dot
+                let mut s = [-0.0; 6];
+                let shape = f.translation[0]
+                    .iter()
+                    .zip(&f.translation[1])
+                    .zip(&f.rotation);
+                for (((tx, ty), r), (qj, vj)) in shape.zip(qm.iter().zip(vm)) {
+                    s[0] += tx * qj;
+                    s[1] += ty * qj;
+                    s[2] += tx * vj;
+                    s[3] += ty * vj;
+                    s[4] += r * qj;
+                    s[5] += r * vj;
+                }
+                let u = self.point + Vec2::new(s[0], s[1]);
+                let udot = a * Vec2::new(s[2], s[3]);
                 let w = a * u;
-                let omega = theta_dot + dot(&f.rotation, vm);
+                let omega = theta_dot + s[5];
                 MarkerState {
                     r: Vec2::new(q[k], q[k + 1]) + w,
                     w,
-                    phi: theta + self.angle + dot(&f.rotation, qm),
+                    phi: theta + self.angle + s[4],
                     rdot: Vec2::new(v[k], v[k + 1]) + perp(w) * theta_dot + udot,
                     omega,
                     theta,
