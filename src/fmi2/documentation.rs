@@ -79,7 +79,7 @@ opening is integrated.</li>
 <li>Directional derivatives of the outputs with respect to <code>current</code></li>
 <li>No Model Exchange; several instances per process</li></ul>
 <h2>Known limits</h2>
-<ul><li>Not real time: a 10 us step while the mechanism moves takes about 0.08-0.2 ms (flexible; a mean of 83 us in the 20 kA scenario), up to a few ms during impacts.</li>
+<ul><li>Not real time: a 10 us step while the mechanism moves takes about 0.08-0.2 ms (flexible; a mean of about 80 us in the 20 kA scenario), up to a few ms during impacts.</li>
 <li>Flexible against rigid: after a magnetic (1.2 Ii) and after a thermal (3 Ir) release both open
 alike, within one 10 us step, with a maximum contact speed of 0.999 x rigid; the paper's clearly slower
 flexible opening (0.87 x) is not reproduced: the beams are stiff against the loads of the
