@@ -48,7 +48,12 @@ pub struct Settings {
     /// Newton matrix strategy.
     pub jacobian: JacobianStrategy,
     /// Rebuild the reused matrix when the step size differs from the one it was built with by more
-    /// than this factor, default 3.
+    /// than this factor, default 1.15. The stiff contact and modal rows scale with h^2, so a matrix
+    /// kept across a change of 20-30 % (the landing rule's k -> k + 1) contracts slowly and costs more
+    /// iterations than a rebuild. Measured against the former default 3 (callgrind instructions,
+    /// docs/mbd-benchmarks.md, Session 11): the breaker's 1.2 Ii trip 0.92 x flexible, 0.97 x rigid;
+    /// the flexible slider-crank 0.92 x; slider-crank 0.98 x; Andrews 1.00 x (worst error 5.9e-8
+    /// instead of 3.4e-7); the quasi-static latch creep 139 instead of 187 builds.
     pub jacobian_h_ratio: f64,
     /// Use the local error estimate to adapt the step (false: constant step `h_init`, cut by 4 when
     /// Newton fails and doubled back to `h_init` after each accepted step), default true.
@@ -73,7 +78,7 @@ impl Default for Settings {
             max_newton: 8,
             event_tol: 1e-10,
             jacobian: JacobianStrategy::Reuse,
-            jacobian_h_ratio: 3.0,
+            jacobian_h_ratio: 1.15,
             error_control: true,
             project_velocities: false,
         }
