@@ -1,0 +1,157 @@
+//! The reproducer behind the instruction counts of `docs/mbd-benchmarks.md`: the 1.2 Ii magnetic trip
+//! of the default breaker, stepped at 10 us from t = 0 until the mechanism leaves its static
+//! equilibrium (the setup of `benches/dostep.rs`), then 800 doSteps of 10 us (8 ms of the opening).
+//! It prints the integrator's counts over the 800 doSteps and their wall times (orientation only: the
+//! wall times of a shared machine are noisy).
+//!
+//! ```text
+//! cargo build --release --example trip_profile
+//! target/release/examples/trip_profile [flexible|rigid] [--phases] [--model-dir DIR]
+//! valgrind --tool=callgrind --collect-atstart=no --toggle-collect='*measured_do_steps*' \
+//!     target/release/examples/trip_profile flexible
+//! ```
+//!
+//! `--phases` adds a table per 0.1 ms of the opening (wall time, steps, rejected steps, Newton
+//! iterations); `--model-dir DIR` loads `DIR/mccb.toml` instead of the packaged model file, so that a
+//! setting can be varied without rebuilding. The instruction count is that of the callgrind run's
+//! `measured_do_steps` (deterministic, unlike the wall times).
+
+use flextrip::breaker::mechanism::Mode;
+use flextrip::breaker::variables::ValueType;
+use flextrip::cosim::Simulation;
+use std::path::PathBuf;
+use std::time::Instant;
+
+const W: f64 = 2.0 * std::f64::consts::PI * 50.0;
+const H: f64 = 1e-5;
+const MEASURED: usize = 800;
+
+/// One 10 us step of a 50 Hz sine of peak `amp` (A) at time `t` (s).
+fn sine_step(s: &mut Simulation, amp: f64, t: f64) -> Result<(), String> {
+    s.set_real(1, amp * (W * t).sin()).map_err(|e| e.to_string())?;
+    s.set_input_derivative(1, 1, amp * W * (W * t).cos())
+        .map_err(|e| e.to_string())?;
+    s.do_step(t, H).map_err(|e| format!("doStep at {t:.5} s: {e}"))
+}
+
+/// One measured doStep: its wall time (s) and the steps, rejected steps and Newton iterations it took.
+struct Row {
+    wall: f64,
+    counts: [u64; 3],
+}
+
+#[inline(never)]
+fn measured_do_steps(s: &mut Simulation, amp: f64, t0: f64) -> Result<Vec<Row>, String> {
+    let mut rows = Vec::with_capacity(MEASURED);
+    // time advanced by repeated addition, as in the setup and in benches/dostep.rs (t0 + k h differs
+    // in the last bits, and so do the counts)
+    let mut t = t0;
+    for _ in 0..MEASURED {
+        let before = s.breaker().mechanism().stats();
+        let start = Instant::now();
+        sine_step(s, amp, t)?;
+        let wall = start.elapsed().as_secs_f64();
+        let after = s.breaker().mechanism().stats();
+        let counts = [0, 1, 2].map(|i| after[i] - before[i]);
+        rows.push(Row { wall, counts });
+        t += H;
+    }
+    Ok(rows)
+}
+
+fn run() -> Result<(), String> {
+    let mut flexible = true;
+    let mut phases = false;
+    let mut model_dir: Option<PathBuf> = None;
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "flexible" => flexible = true,
+            "rigid" => flexible = false,
+            "--phases" => phases = true,
+            "--model-dir" => {
+                model_dir = Some(args.next().ok_or("--model-dir needs a directory")?.into());
+            }
+            other => {
+                return Err(format!(
+                    "unknown argument {other:?}; usage: trip_profile [flexible|rigid] [--phases] \
+                     [--model-dir DIR]"
+                ));
+            }
+        }
+    }
+    let (model, _) = flextrip::cosim::load_model(model_dir.as_deref()).map_err(|e| e.to_string())?;
+    let mut s = Simulation::new(model).map_err(|e| e.to_string())?;
+    s.setup_experiment(0.0, None).map_err(|e| e.to_string())?;
+    s.enter_initialization();
+    s.set_value(1100, ValueType::Boolean, if flexible { 1.0 } else { 0.0 })
+        .map_err(|e| e.to_string())?;
+    s.exit_initialization().map_err(|e| e.to_string())?;
+    let amp = 1.2 * s.breaker().params().ii() * std::f64::consts::SQRT_2;
+    let mut t = 0.0;
+    while s.breaker().mechanism().st.mode == Mode::Static {
+        sine_step(&mut s, amp, t)?;
+        t += H;
+        if t > 0.1 {
+            return Err("the mechanism did not leave its static equilibrium within 100 ms".into());
+        }
+    }
+    let base = s
+        .breaker()
+        .mechanism_state()
+        .integrator
+        .ok_or("no integrator state after the release")?
+        .stats;
+    let rows = measured_do_steps(&mut s, amp, t)?;
+    let end = s
+        .breaker()
+        .mechanism_state()
+        .integrator
+        .ok_or("no integrator state at the end")?
+        .stats;
+    println!(
+        "{} 1.2 Ii trip, {MEASURED} doSteps of 10 us from the release at {:.2} ms:",
+        if flexible { "flexible" } else { "rigid" },
+        t * 1e3
+    );
+    println!(
+        "  steps {}, rejected {}, Newton iterations {}, Newton matrix builds {}, events {}",
+        end.steps - base.steps,
+        end.rejected_steps - base.rejected_steps,
+        end.newton_iterations - base.newton_iterations,
+        end.jacobian_evaluations - base.jacobian_evaluations,
+        end.events - base.events
+    );
+    let mut walls: Vec<f64> = rows.iter().map(|r| r.wall).collect();
+    walls.sort_by(f64::total_cmp);
+    let mean = walls.iter().sum::<f64>() / walls.len() as f64;
+    println!(
+        "  wall per doStep (noisy): mean {:.1} us, median {:.1} us, worst {:.1} us",
+        mean * 1e6,
+        walls[walls.len() / 2] * 1e6,
+        walls[walls.len() - 1] * 1e6
+    );
+    if phases {
+        println!("  from release, ms | wall, us | steps | rejected | Newton iterations");
+        for (k, chunk) in rows.chunks(10).enumerate() {
+            let wall: f64 = chunk.iter().map(|r| r.wall).sum();
+            let sum = |i: usize| chunk.iter().map(|r| r.counts[i]).sum::<u64>();
+            println!(
+                "  {:5.1} | {:8.0} | {:5} | {:8} | {:5}",
+                k as f64 * 0.1,
+                wall * 1e6,
+                sum(0),
+                sum(1),
+                sum(2)
+            );
+        }
+    }
+    Ok(())
+}
+
+fn main() {
+    if let Err(e) = run() {
+        eprintln!("trip_profile: {e}");
+        std::process::exit(1);
+    }
+}
