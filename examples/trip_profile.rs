@@ -28,10 +28,12 @@ const MEASURED: usize = 800;
 
 /// One 10 us step of a 50 Hz sine of peak `amp` (A) at time `t` (s).
 fn sine_step(s: &mut Simulation, amp: f64, t: f64) -> Result<(), String> {
-    s.set_real(1, amp * (W * t).sin()).map_err(|e| e.to_string())?;
+    s.set_real(1, amp * (W * t).sin())
+        .map_err(|e| e.to_string())?;
     s.set_input_derivative(1, 1, amp * W * (W * t).cos())
         .map_err(|e| e.to_string())?;
-    s.do_step(t, H).map_err(|e| format!("doStep at {t:.5} s: {e}"))
+    s.do_step(t, H)
+        .map_err(|e| format!("doStep at {t:.5} s: {e}"))
 }
 
 /// One measured doStep: its wall time (s) and the steps, rejected steps and Newton iterations it took.
@@ -80,7 +82,8 @@ fn run() -> Result<(), String> {
             }
         }
     }
-    let (model, _) = flextrip::cosim::load_model(model_dir.as_deref()).map_err(|e| e.to_string())?;
+    let (model, _) =
+        flextrip::cosim::load_model(model_dir.as_deref()).map_err(|e| e.to_string())?;
     let mut s = Simulation::new(model).map_err(|e| e.to_string())?;
     s.setup_experiment(0.0, None).map_err(|e| e.to_string())?;
     s.enter_initialization();

@@ -6,7 +6,8 @@ closing at a voltage zero, through the voltage-coupled master of flextrip_tools.
 - doSteps per second and the wall time of the master loop (Python master + fmpy + FMU),
 - the FMU's share of that loop: the time inside fmi2DoStep, measured around the ctypes call itself
   (flextrip_tools.instance.Breaker.step), over the loop's wall time,
-- the mean and the worst single fmi2DoStep.
+- the mean, the median and the worst single fmi2DoStep, and the share of the time inside fmi2DoStep
+  that the slowest 1 % of the doSteps take (a few slow doSteps, at impacts, weigh heavily in the mean).
 
 An FMU without the arc (before issue 5's coupling) is run with the resistance-coupled master instead, and
 the report says so. Progress goes to stderr, the results to stdout."""
@@ -48,6 +49,7 @@ def once(pkg, h, t_end, after):
     else:
         b.f.freeInstance()
     d = b.dostep_times
+    slowest = sorted(d, reverse=True)[:max(1, math.ceil(0.01 * len(d)))]
     if failed:
         return {"failed": failed, "n": len(d), "wall": wall, "coupled": coupled}
     return {
@@ -56,7 +58,9 @@ def once(pkg, h, t_end, after):
         "rate": len(d) / wall,
         "share": sum(d) / wall,
         "mean": sum(d) / len(d),
+        "median": statistics.median(d),
         "worst": max(d),
+        "tail": sum(slowest) / sum(d),
         "end": res.t[-1],
         "interruption": getattr(res, "interruption", math.nan),
         "internal": steps,
@@ -89,19 +93,21 @@ def main():
             rows.append((h, None, runs[0]))
             continue
         med = {key: statistics.median(r[key] for r in runs)
-               for key in ("n", "wall", "rate", "share", "mean", "worst")}
+               for key in ("n", "wall", "rate", "share", "mean", "median", "worst", "tail")}
         rows.append((h, med, runs[0]))
     print(f"scenario (c), 20 kA prospective at 400 V, pf 0.25, medians of {args.repeats} run(s)"
           + ("" if rows[0][2]["coupled"] else " -- this FMU has no arc: resistance-coupled master, no interruption"))
     print(f"  {'step':>6} {'doSteps':>8} {'doSteps/s':>10} {'wall (s)':>9} {'FMU share':>10} "
-          f"{'mean doStep':>12} {'worst doStep':>13} {'interrupted':>12} {'internal steps':>15}")
+          f"{'mean doStep':>12} {'median':>10} {'worst doStep':>13} {'slowest 1 %':>12} {'interrupted':>12} "
+          f"{'internal steps':>15}")
     for h, m, first in rows:
         if m is None:
             print(f"  {h * 1e6:4g} us  FAILED after {first['n']} doSteps: {first['failed']}")
             continue
         intr = first["interruption"]
         print(f"  {h * 1e6:4g} us {m['n']:8.0f} {m['rate']:10.0f} {m['wall']:9.3f} {100 * m['share']:9.1f} % "
-              f"{m['mean'] * 1e6:9.2f} us {m['worst'] * 1e6:10.1f} us "
+              f"{m['mean'] * 1e6:9.2f} us {m['median'] * 1e6:7.2f} us {m['worst'] * 1e6:10.1f} us "
+              f"{100 * m['tail']:10.1f} % "
               f"{(f'{intr * 1e3:.3f} ms' if not math.isnan(intr) else '-'):>12} {first['internal']:15d}")
 
 

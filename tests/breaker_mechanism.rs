@@ -262,6 +262,15 @@ fn breakaway_force() -> f64 {
 }
 
 #[test]
+fn the_files_rtol_and_rho_inf_equal_the_start_values_of_the_fmi_parameters_that_replace_them() {
+    // the FMU sets both from `solver.rtol` and `solver.rho_inf`; the model file's comment says the
+    // two are kept equal, so that an engine run of the file integrates as the FMU does by default
+    let (m, p) = (model(), flextrip::breaker::Params::default());
+    assert_eq!(m.settings.rtol, p.solver_rtol);
+    assert_eq!(m.settings.rho_inf, p.solver_rho_inf);
+}
+
+#[test]
 fn mccb_trip_mechanism_opens_inside_the_design_ranges_flexible_and_rigid() {
     let flex = trip(&BuildOptions::default());
     let rig = trip(&rigid());
