@@ -4,7 +4,9 @@ FMU itself), as medians over repeats. The FMU's own time per doStep is measured 
 criterion bench `cargo bench --bench dostep`."""
 import argparse
 import pathlib
+import shutil
 import statistics
+import sys
 import time
 
 from fmpy import extract, read_model_description
@@ -39,16 +41,22 @@ def once(md, unzipdir):
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--fmu", default=str(ROOT / "fmu" / "FlexTrip.fmu"), help="the FMU (default fmu/FlexTrip.fmu)")
     args = ap.parse_args()
-    fmu = str(ROOT / "fmu" / "FlexTrip.fmu")
+    fmu = args.fmu
+    if not pathlib.Path(fmu).is_file():
+        sys.exit(f"bench_overload: no FMU at {fmu} (build it with scripts/build-fmu)")
     md = read_model_description(fmu)
     unzipdir = extract(fmu)
     walls, insides = [], []
-    for k in range(args.repeats):
-        wall, inside, y = once(md, unzipdir)
-        walls.append(wall)
-        insides.append(inside)
-        print(f"[bench] run {k + 1}/{args.repeats}: {wall * 1e3:.1f} ms wall, {inside * 1e3:.1f} ms in fmpy calls")
+    try:
+        for k in range(args.repeats):
+            wall, inside, y = once(md, unzipdir)
+            walls.append(wall)
+            insides.append(inside)
+            print(f"[bench] run {k + 1}/{args.repeats}: {wall * 1e3:.1f} ms wall, {inside * 1e3:.1f} ms in fmpy calls")
+    finally:
+        shutil.rmtree(unzipdir, ignore_errors=True)
     w, i = statistics.median(walls), statistics.median(insides)
     print(f"2 h at 1 s steps (7200 doSteps), median of {args.repeats}: wall {w * 1e3:.1f} ms "
           f"({7200 / w:.0f} doSteps/s, {7200 / w:.0f}x faster than real time); "
