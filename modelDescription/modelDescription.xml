@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FlexTrip" guid="{d1dc396b-9d91-9dba-2ed9-125bc2c52cd9}" description="Trip mechanism of a 160 A moulded-case circuit breaker pole: electro-thermal-magnetic release physics, current in, forces, temperatures, voltage and trip state out" version="0.1.0" generationTool="flextrip 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FlexTrip" guid="{c77285d1-e7e9-7c23-25c7-5ffd41b5150f}" description="Trip mechanism of a 160 A moulded-case circuit breaker pole: electro-thermal-magnetic release physics, current in, forces, temperatures, voltage and trip state out" version="0.1.0" generationTool="flextrip 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FlexTrip" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="A">
@@ -119,6 +119,7 @@
     <Category name="logStatusDiscard" description="Messages with status fmi2Discard"/>
     <Category name="logStatusError" description="Messages with status fmi2Error"/>
     <Category name="logStatusFatal" description="Messages with status fmi2Fatal"/>
+    <Category name="logModel" description="The model as built at initialization: the flexible bodies' retained modes and which of them the integrator's steps resolve"/>
     <Category name="logAll" description="All messages"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="0.1" stepSize="0.0001"/>
@@ -324,8 +325,8 @@
     <ScalarVariable name="flexible" valueReference="1100" description="Flexible bodies as in the mechanism model (true: the paper's 'considering structure flexibility'); false makes every body rigid except the bimetal" causality="parameter" variability="fixed">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="flex.modes" valueReference="1101" description="Retained fixed-interface (Craig-Bampton) modes per flexible body" causality="parameter" variability="fixed">
-      <Integer start="4"/>
+    <ScalarVariable name="flex.modes" valueReference="1101" description="Retained fixed-interface (Craig-Bampton) modes of every flexible beam (replaces the model file's counts)" causality="parameter" variability="fixed">
+      <Integer min="1" max="12" start="4"/>
     </ScalarVariable>
     <ScalarVariable name="solver.rtol" valueReference="1102" description="Relative tolerance of the mechanism integrator's error control" causality="parameter" variability="fixed">
       <Real min="0.0000000001" max="0.01" start="0.000001"/>
@@ -343,7 +344,7 @@
       <Real declaredType="ElectricPotential" unit="V" min="0" max="200" start="25"/>
     </ScalarVariable>
     <ScalarVariable name="arc.plates" valueReference="1113" description="Number of splitter-plate gaps the arc is divided into (DESIGN 5.6: 10-12)" causality="parameter" variability="fixed">
-      <Integer start="12"/>
+      <Integer min="0" max="40" start="12"/>
     </ScalarVariable>
     <ScalarVariable name="arc.time_constant" valueReference="1114" description="Time constant of the first-order lag of the arc voltage" causality="parameter" variability="fixed">
       <Real declaredType="Time" unit="s" min="0.0000001" max="0.01" start="0.00005"/>

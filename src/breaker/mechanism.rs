@@ -1108,6 +1108,60 @@ impl Mechanism {
             .collect()
     }
 
+    /// The retained modes of the flexible bodies against the integrator's steps, for the log at
+    /// initialization (DESIGN 5.2: a mode the step cannot resolve is a deliberate choice, logged). A
+    /// mode counts as resolved by a step h when h gives at least 10 steps per period; the restart step
+    /// after every event (`h_init` of the model file) is the smallest step the error control is
+    /// certain to take, so a mode above 1 / (10 h_init) is never resolved in time: it keeps its static
+    /// deflection, and the generalized-alpha scheme damps its vibration numerically.
+    #[must_use]
+    pub fn mode_resolution(&self) -> String {
+        let set = &self.integ.settings;
+        let f_res = 0.1 / set.h_init;
+        let bodies: Vec<String> = self
+            .mode_report()
+            .into_iter()
+            .map(|(name, hz)| {
+                let list: Vec<String> = hz
+                    .iter()
+                    .map(|&f| {
+                        let mark = if f > f_res { "*" } else { "" };
+                        format!("{:.1}{mark}", f * 1e-3)
+                    })
+                    .collect();
+                format!("{name} {}", list.join(" "))
+            })
+            .collect();
+        let unresolved: usize = self
+            .mode_report()
+            .iter()
+            .map(|(_, hz)| hz.iter().filter(|&&f| f > f_res).count())
+            .sum();
+        let total: usize = self.mode_report().iter().map(|(_, hz)| hz.len()).sum();
+        let verdict = if unresolved == 0 {
+            format!(
+                "all {total} modes lie below {:.0} kHz, which the integrator's restart step of {} us \
+                 resolves (10 steps per period)",
+                f_res * 1e-3,
+                set.h_init * 1e6
+            )
+        } else {
+            format!(
+                "{unresolved} of the {total} modes (*) lie above {:.0} kHz, which even the \
+                 integrator's restart step of {} us does not resolve (10 steps per period): they keep \
+                 their static deflection, and their vibration is damped numerically \
+                 (generalized-alpha, rho_inf = {}) instead of resolved in time",
+                f_res * 1e-3,
+                set.h_init * 1e6,
+                set.rho_inf
+            )
+        };
+        format!(
+            "retained modes of the flexible bodies, kHz: {}. {verdict}",
+            bodies.join("; ")
+        )
+    }
+
     /// Frame angle of every body now, rad, by name (a diagnostic).
     #[must_use]
     pub fn body_angles(&self) -> Vec<(String, f64)> {

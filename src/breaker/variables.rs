@@ -327,7 +327,7 @@ pub static VARIABLES: &[Variable] = &[
     param("thermal.to_ambient.case", 1075, Some("W/K"), "Conductance case to ambient", |p| p.thermal.to_ambient[CASE], |p, v| p.thermal.to_ambient[CASE] = v, Closed(0.0, 1e3)),
     param("thermal.to_ambient.handle", 1076, Some("W/K"), "Conductance handle to ambient", |p| p.thermal.to_ambient[HANDLE], |p, v| p.thermal.to_ambient[HANDLE] = v, Closed(0.0, 1e3)),
     typed_param("flexible", 1100, ValueType::Boolean, "Flexible bodies as in the mechanism model (true: the paper's 'considering structure flexibility'); false makes every body rigid except the bimetal", |p| if p.flexible { 1.0 } else { 0.0 }, |p, v| p.flexible = v != 0.0, Closed(0.0, 1.0)),
-    typed_param("flex.modes", 1101, ValueType::Integer, "Retained fixed-interface (Craig-Bampton) modes per flexible body", |p| f64::from(p.flex_modes), |p, v| p.flex_modes = v as u32, Closed(1.0, 12.0)),
+    typed_param("flex.modes", 1101, ValueType::Integer, "Retained fixed-interface (Craig-Bampton) modes of every flexible beam (replaces the model file's counts)", |p| f64::from(p.flex_modes), |p, v| p.flex_modes = v as u32, Closed(1.0, 12.0)),
     param("solver.rtol", 1102, None, "Relative tolerance of the mechanism integrator's error control", |p| p.solver_rtol, |p, v| p.solver_rtol = v, Closed(1e-10, 1e-2)),
     param("solver.rho_inf", 1103, None, "Spectral radius at infinity of the generalized-alpha integrator (1: no numerical damping)", |p| p.solver_rho_inf, |p, v| p.solver_rho_inf = v, Closed(0.0, 1.0)),
     param("arc.electrode_voltage", 1110, Some("V"), "Sum of anode and cathode falls at the contact roots (DESIGN 5.6: 20 V)", |p| p.arc.u_electrode, |p, v| p.arc.u_electrode = v, Closed(0.0, 200.0)),

@@ -11,6 +11,22 @@ use crate::mbd::model_file::ModelFile;
 use std::path::Path;
 use std::sync::Arc;
 
+/// A number as a message shows it: the shortest decimal that reads back to the same value, in
+/// exponent notation outside [1e-4, 1e9) (so that 1e300 or 1e-300 from a caller does not print as
+/// 300 digits).
+struct Num(f64);
+
+impl std::fmt::Display for Num {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let a = self.0.abs();
+        if a.is_finite() && a != 0.0 && !(1e-4..1e9).contains(&a) {
+            write!(f, "{:e}", self.0)
+        } else {
+            write!(f, "{}", self.0)
+        }
+    }
+}
+
 /// File name of the mechanism model in the FMU's `resources/`.
 pub const MODEL_FILE: &str = "mccb.toml";
 
@@ -113,7 +129,8 @@ impl std::fmt::Display for CosimError {
             } => {
                 write!(
                     f,
-                    "variable '{name}': value {value} rejected, expected {expected}"
+                    "variable '{name}': value {} rejected, expected {expected}",
+                    Num(*value)
                 )
             }
             Self::Build(e) => write!(f, "invalid parameters: {e}"),
@@ -228,7 +245,9 @@ impl Simulation {
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), CosimError> {
         if !start.is_finite() || stop.is_some_and(|s| !s.is_finite() || s < start) {
             return Err(CosimError::BadStep(format!(
-                "setupExperiment: invalid start time {start} / stop time {stop:?}"
+                "setupExperiment: invalid start time {} s / stop time {}",
+                Num(start),
+                stop.map_or("none".to_string(), |s| format!("{} s", Num(s)))
             )));
         }
         self.time = start;
@@ -331,7 +350,7 @@ impl Simulation {
                         return Err(bad("a finite number > 0"));
                     }
                     Range::Closed(lo, hi) if !(lo..=hi).contains(&x) => {
-                        return Err(bad(&format!("a value in [{lo}, {hi}]")));
+                        return Err(bad(&format!("a value in [{}, {}]", Num(lo), Num(hi))));
                     }
                     _ => {}
                 }
@@ -389,12 +408,14 @@ impl Simulation {
         }
         if !(h.is_finite() && h > 0.0) {
             return Err(CosimError::BadStep(format!(
-                "communicationStepSize = {h}: must be finite and > 0"
+                "communicationStepSize = {}: must be finite and > 0",
+                Num(h)
             )));
         }
         if !t.is_finite() || (t - self.time).abs() > TIME_TOLERANCE * self.time.abs().max(1.0) {
             return Err(CosimError::BadStep(format!(
-                "currentCommunicationPoint = {t} s does not match the FMU's time {} s",
+                "currentCommunicationPoint = {} s does not match the FMU's time {} s",
+                Num(t),
                 self.time
             )));
         }
@@ -403,7 +424,8 @@ impl Simulation {
             && t1 > stop + TIME_TOLERANCE * stop.abs().max(1.0)
         {
             return Err(CosimError::BadStep(format!(
-                "step from {t} s over {h} s ends at {t1} s, past the stop time {stop} s"
+                "step from {t} s over {} s ends at {t1} s, past the stop time {stop} s",
+                Num(h)
             )));
         }
         match self.breaker.advance(self.time, t1) {
@@ -499,6 +521,25 @@ mod tests {
     fn default_parameters_build() {
         let s = sim();
         assert!(s.breaker().calibration().tripbar_gap > 0.0);
+    }
+
+    #[test]
+    fn messages_show_extreme_numbers_in_exponent_notation() {
+        let show = |x: f64| Num(x).to_string();
+        assert_eq!(show(1e300), "1e300");
+        assert_eq!(show(-1e-300), "-1e-300");
+        assert_eq!(show(2.5e-5), "2.5e-5");
+        assert_eq!(show(0.0001), "0.0001");
+        assert_eq!(show(-0.04), "-0.04");
+        assert_eq!(show(170e9), "1.7e11");
+        assert_eq!(show(0.0), "0");
+        assert_eq!(show(f64::NAN), "NaN");
+        let mut s = sim();
+        let e = s.set_real(1034, -1e300).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "variable 'bimetal.youngs_modulus': value -1e300 rejected, expected a finite number > 0"
+        );
     }
 
     #[test]

@@ -18,6 +18,10 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
     ("logStatusDiscard", "Messages with status fmi2Discard"),
     ("logStatusError", "Messages with status fmi2Error"),
     ("logStatusFatal", "Messages with status fmi2Fatal"),
+    (
+        "logModel",
+        "The model as built at initialization: the flexible bodies' retained modes and which of them the integrator's steps resolve",
+    ),
     ("logAll", "All messages"),
 ];
 
@@ -257,7 +261,7 @@ struct ScalarVariable {
     #[serde(rename = "Real", skip_serializing_if = "Option::is_none")]
     real: Option<RealAttrs>,
     #[serde(rename = "Integer", skip_serializing_if = "Option::is_none")]
-    integer: Option<StartAttr<i32>>,
+    integer: Option<IntegerAttrs>,
     #[serde(rename = "Boolean", skip_serializing_if = "Option::is_none")]
     boolean: Option<StartAttr<bool>>,
 }
@@ -276,6 +280,16 @@ struct RealAttrs {
     max: Option<f64>,
     #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
     start: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct IntegerAttrs {
+    #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+    min: Option<i32>,
+    #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+    max: Option<i32>,
+    #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+    start: Option<i32>,
 }
 
 #[derive(Serialize)]
@@ -360,7 +374,10 @@ fn scalar(v: &Variable) -> ScalarVariable {
             });
         }
         ValueType::Integer => {
-            sv.integer = Some(StartAttr {
+            // the range the FMU enforces (integer bounds of a Closed range)
+            sv.integer = Some(IntegerAttrs {
+                min: min.map(|x| x as i32),
+                max: max.map(|x| x as i32),
                 start: match start {
                     Some(Value::Integer(x)) => Some(x),
                     _ => None,

@@ -21,8 +21,10 @@ pub enum Category {
     Error = 3,
     /// logStatusFatal
     Fatal = 4,
+    /// logModel
+    Model = 5,
     /// logAll
-    All = 5,
+    All = 6,
 }
 
 impl Category {

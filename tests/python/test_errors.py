@@ -64,6 +64,25 @@ def test_out_of_range_parameter(make_slave, vrs):
     expect_error(s, lambda: s.fmu.setReal([vrs["setting.thermal"]], [1.5]), "setting.thermal", "[0.7, 1]")
 
 
+def test_integer_parameters_declare_the_range_they_enforce(make_slave, model_description):
+    ints = [v for v in model_description.modelVariables if v.type == "Integer" and v.causality == "parameter"]
+    assert {v.name for v in ints} == {"flex.modes", "arc.plates"}
+    s = make_slave()
+    for v in ints:
+        lo, hi = int(v.min), int(v.max)
+        assert lo <= int(v.start) <= hi, v.name
+        s.fmu.setInteger([v.valueReference], [hi])
+        s.fmu.setInteger([v.valueReference], [lo])
+        for bad in (lo - 1, hi + 1):
+            expect_error(s, lambda: s.fmu.setInteger([v.valueReference], [bad]), v.name, f"[{lo}, {hi}]")
+            s.fmu.reset()  # an error leaves the instance in the error state
+
+
+def test_extreme_values_are_shown_in_exponent_notation(make_slave, vrs):
+    s = make_slave()
+    expect_error(s, lambda: s.fmu.setReal([vrs["bimetal.youngs_modulus"]], [-1e300]), "value -1e300 rejected")
+
+
 def test_step_past_stop_time_and_wrong_communication_point(make_slave, vrs):
     s = make_slave()
     f = initialized(s, vrs, stop=1.0)

@@ -98,3 +98,34 @@ def test_model_file_variant_switches_only_the_named_bodies(fmu_path, package):
         discard(pkg)
     with pytest.raises(ValueError, match="no flexible body no_such_body"):
         only_flexible(fmu_path, {"no_such_body"})
+
+
+@pytest.mark.parametrize("flexible, bodies", [(True, 6), (False, 1)])
+def test_initialization_logs_the_retained_modes_and_which_the_steps_do_not_resolve(make_slave, vrs,
+                                                                                  flexible, bodies):
+    """DESIGN 5.2: a mode the integrator's step cannot resolve is a deliberate choice, logged. With
+    `flexible = false` only the bimetal is a flexible body."""
+    s = make_slave()
+    f = s.fmu
+    f.setupExperiment(startTime=0.0)
+    f.setBoolean([vrs["flexible"]], [flexible])
+    f.setInteger([vrs["flex.modes"]], [2])
+    f.enterInitializationMode()
+    f.exitInitializationMode()
+    model = [m for _, c, m in s.messages if c == "logModel"]
+    assert len(model) == 1, s.messages
+    msg = model[0]
+    print("\n" + msg)
+    listed = msg.split("kHz: ", 1)[1].split(". ", 1)[0].split("; ")
+    assert len(listed) == bodies
+    freqs = {part.split()[0]: [float(x.rstrip("*")) for x in part.split()[1:]] for part in listed}
+    # two fixed-interface modes per beam; the bimetal's tip is a second boundary node, whose three
+    # static constraint modes add to its count
+    for name, hz in freqs.items():
+        assert len(hz) == (5 if name == "bimetal" else 2), (name, hz)
+        assert hz == sorted(hz) and hz[0] > 1.0
+    marked = sum(x.endswith("*") for part in listed for x in part.split()[1:])
+    above = sum(x > 100.0 for hz in freqs.values() for x in hz)
+    total = sum(map(len, freqs.values()))
+    assert marked == above
+    assert (f"{marked} of the {total} modes (*) lie above 100 kHz" if marked else f"all {total} modes lie below 100 kHz") in msg

@@ -3,7 +3,7 @@
 use crate::cosim::Simulation;
 use crate::fmi2::boundary::{FmiError, guard, slice, string, with_instance};
 use crate::fmi2::description::{LOG_CATEGORIES, guid};
-use crate::fmi2::instance::{Instance, log_without_instance};
+use crate::fmi2::instance::{Category, Instance, log_without_instance};
 use crate::fmi2::states::{State, mask};
 use crate::fmi2::types::*;
 use crate::fmi2::uri::resource_dir;
@@ -130,7 +130,7 @@ pub extern "C" fn fmi2Instantiate(
         if let Some(why) = note {
             inst.log(
                 fmi2Status::fmi2Warning,
-                crate::fmi2::instance::Category::Warning,
+                Category::Warning,
                 &format!("fmi2Instantiate: {why}"),
             );
         }
@@ -195,6 +195,8 @@ pub extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
         |inst| {
             inst.sim.exit_initialization()?;
             inst.state = State::StepComplete;
+            let report = inst.sim.breaker().mechanism().mode_resolution();
+            inst.log(fmi2Status::fmi2OK, Category::Model, &report);
             Ok(fmi2Status::fmi2OK)
         },
     )
