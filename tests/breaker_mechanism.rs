@@ -271,6 +271,18 @@ fn the_files_rtol_and_rho_inf_equal_the_start_values_of_the_fmi_parameters_that_
 }
 
 #[test]
+fn the_files_mode_counts_equal_the_start_value_of_flex_modes_that_replaces_them() {
+    // the FMU gives every flexible beam `flex.modes` fixed-interface modes; the file says the same
+    // count, so that this file's engine runs (the tests here, `flextrip simulate`) are the FMU's model
+    let (m, p) = (model(), flextrip::breaker::Params::default());
+    assert_eq!(m.flex_bodies.len(), 6);
+    for b in &m.flex_bodies {
+        assert_eq!(b.spec.modes, Some(p.flex_modes as usize), "{}", b.spec.name);
+        assert!(b.spec.cutoff_hz.is_none() && b.spec.superelement.is_none());
+    }
+}
+
+#[test]
 fn mccb_trip_mechanism_opens_inside_the_design_ranges_flexible_and_rigid() {
     let flex = trip(&BuildOptions::default());
     let rig = trip(&rigid());
