@@ -6,14 +6,14 @@
 //!
 //! ```text
 //! cargo build --release --example trip_profile
-//! target/release/examples/trip_profile [flexible|rigid] [--phases] [--model-dir DIR]
+//! target/release/examples/trip_profile [flexible|rigid] [--phases] [--model-dir DIR] [--modes N]
 //! valgrind --tool=callgrind --collect-atstart=no --toggle-collect='*measured_do_steps*' \
 //!     target/release/examples/trip_profile flexible
 //! ```
 //!
 //! `--phases` adds a table per 0.1 ms of the opening (wall time, steps, rejected steps, Newton
 //! iterations); `--model-dir DIR` loads `DIR/mccb.toml` instead of the packaged model file, so that a
-//! setting can be varied without rebuilding. The instruction count is that of the callgrind run's
+//! setting can be varied without rebuilding; `--modes N` sets the FMI parameter `flex.modes` (default 4). The instruction count is that of the callgrind run's
 //! `measured_do_steps` (deterministic, unlike the wall times).
 
 use flextrip::breaker::mechanism::Mode;
@@ -65,6 +65,7 @@ fn run() -> Result<(), String> {
     let mut flexible = true;
     let mut phases = false;
     let mut model_dir: Option<PathBuf> = None;
+    let mut modes: Option<f64> = None;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -74,10 +75,17 @@ fn run() -> Result<(), String> {
             "--model-dir" => {
                 model_dir = Some(args.next().ok_or("--model-dir needs a directory")?.into());
             }
+            "--modes" => {
+                let n = args.next().ok_or("--modes needs a count")?;
+                modes = Some(
+                    n.parse()
+                        .map_err(|_| format!("--modes {n:?}: not a number"))?,
+                );
+            }
             other => {
                 return Err(format!(
                     "unknown argument {other:?}; usage: trip_profile [flexible|rigid] [--phases] \
-                     [--model-dir DIR]"
+                     [--model-dir DIR] [--modes N]"
                 ));
             }
         }
@@ -89,6 +97,10 @@ fn run() -> Result<(), String> {
     s.enter_initialization();
     s.set_value(1100, ValueType::Boolean, if flexible { 1.0 } else { 0.0 })
         .map_err(|e| e.to_string())?;
+    if let Some(n) = modes {
+        s.set_value(1101, ValueType::Integer, n)
+            .map_err(|e| e.to_string())?;
+    }
     s.exit_initialization().map_err(|e| e.to_string())?;
     let amp = 1.2 * s.breaker().params().ii() * std::f64::consts::SQRT_2;
     let mut t = 0.0;
