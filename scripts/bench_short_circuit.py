@@ -28,10 +28,10 @@ def progress(msg):
     print(f"[bench] {msg}", file=sys.stderr, flush=True)
 
 
-def once(pkg, h, t_end, after):
+def once(pkg, h, t_end, after, params=None):
     """One run; a doStep that fails ends it and is reported (time and the FMU's last log message)."""
     coupled = pkg.has("arc.active")
-    b = pkg.instance("bench", timing=True, log=True)
+    b = pkg.instance("bench", params, timing=True, log=True)
     start = time.perf_counter()
     failed = None
     try:
@@ -75,13 +75,24 @@ def main():
     ap.add_argument("--t-end", type=float, default=0.03, help="longest run, s (default 0.03)")
     ap.add_argument("--after", type=float, default=1e-3, help="run on after the interruption, s")
     ap.add_argument("--fmu", default=str(DEFAULT_FMU))
+    ap.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
+                    help="set a parameter of the FMU, e.g. --param flex.modes=2 (repeatable)")
     args = ap.parse_args()
     pkg = Package(args.fmu)
+    params = {}
+    for item in args.param:
+        name, sep, value = item.partition("=")
+        if not sep or not pkg.has(name):
+            ap.error(f"--param {item!r}: expected NAME=VALUE with a variable of the FMU")
+        try:
+            params[name] = float(value)
+        except ValueError:
+            ap.error(f"--param {item!r}: {value!r} is not a number")
     rows = []
     for h in (float(x) for x in args.steps.split(",")):
         runs = []
         for k in range(args.repeats):
-            r = once(pkg, h, args.t_end, args.after)
+            r = once(pkg, h, args.t_end, args.after, params)
             if "failed" in r:
                 progress(f"h = {h * 1e6:g} us, run {k + 1}/{args.repeats}: {r['failed']}")
                 runs = [r]
@@ -96,6 +107,7 @@ def main():
                for key in ("n", "wall", "rate", "share", "mean", "median", "worst", "tail")}
         rows.append((h, med, runs[0]))
     print(f"scenario (c), 20 kA prospective at 400 V, pf 0.25, medians of {args.repeats} run(s)"
+          + "".join(f", {k} = {v:g}" for k, v in params.items())
           + ("" if rows[0][2]["coupled"] else " -- this FMU has no arc: resistance-coupled master, no interruption"))
     print(f"  {'step':>6} {'doSteps':>8} {'doSteps/s':>10} {'wall (s)':>9} {'FMU share':>10} "
           f"{'mean doStep':>12} {'median':>10} {'worst doStep':>13} {'slowest 1 %':>12} {'interrupted':>12} "
