@@ -34,7 +34,23 @@ pub enum CalibrationError {
         /// The computed gap, m.
         gap: f64,
     },
+    /// The bimetal's free tip deflection at the calibration point exceeds
+    /// [`MAX_DEFLECTION_RATIO`] of its length: beyond the small-deflection beam it is modelled as.
+    TooMuchDeflection {
+        /// The free tip deflection at the calibration point, m.
+        deflection: f64,
+        /// The strip's free length, m.
+        length: f64,
+    },
 }
+
+/// Largest free tip deflection of the bimetal at the calibration point, as a fraction of its length.
+/// The strip is a linear (small-deflection) beam, its thermal bending a curvature proportional to the
+/// temperature rise; a quarter of the length is a tip rotation of about 0.5 rad, already at the edge of
+/// that. The default breaker deflects 2.1 mm of its 40 mm. Without the bound a parameter fuzz found
+/// specific deflections 1000 times the default (gaps of metres) that kept the static creep path busy
+/// for minutes inside fmi2ExitInitializationMode.
+pub const MAX_DEFLECTION_RATIO: f64 = 0.25;
 
 impl std::fmt::Display for CalibrationError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -46,6 +62,17 @@ impl std::fmt::Display for CalibrationError {
             Self::NegativeGap { gap } => write!(
                 f,
                 "calibration: the trip-bar gap comes out as {gap} m (< 0): the bimetal cannot be set to this Ir"
+            ),
+            Self::TooMuchDeflection { deflection, length } => write!(
+                f,
+                "calibration: the bimetal's free tip deflection at the calibration point comes out as \
+                 {:.3} mm, more than {:.3} mm ({} of its {:.1} mm length): beyond the small-deflection \
+                 beam it is modelled as (check bimetal.specific_deflection, bimetal.thickness and the \
+                 temperatures)",
+                deflection * 1e3,
+                MAX_DEFLECTION_RATIO * length * 1e3,
+                MAX_DEFLECTION_RATIO,
+                length * 1e3
             ),
         }
     }
@@ -85,11 +112,19 @@ pub fn steady_temperatures(
 /// Calibrates the settings of `p` on the pole physics `pole`.
 ///
 /// # Errors
-/// [`CalibrationError`] when no steady state exists or the gap would be negative.
+/// [`CalibrationError`] when no steady state exists, the bimetal would bend beyond
+/// [`MAX_DEFLECTION_RATIO`] of its length, or the gap would be negative.
 pub fn calibrate(p: &Params, pole: &Pole) -> Result<Calibration, CalibrationError> {
     let i_cal = p.steady_trip_ratio * p.ir();
     let t = steady_temperatures(pole, i_cal, p.calibration_temperature)?;
     let t_trip = t[BIMETAL];
+    let deflection = p.bimetal.free_deflection(t_trip);
+    if deflection.is_nan() || deflection.abs() > MAX_DEFLECTION_RATIO * p.bimetal.length {
+        return Err(CalibrationError::TooMuchDeflection {
+            deflection,
+            length: p.bimetal.length,
+        });
+    }
     // the push that releases the latch is reached after the tip has travelled with the trip bar
     let tripbar_gap =
         p.bimetal.gap_for_force(t_trip, p.latch_release_force) - p.latch_release_travel;
@@ -104,4 +139,28 @@ pub fn calibrate(p: &Params, pole: &Pole) -> Result<Calibration, CalibrationErro
         magnetic_threshold,
         bimetal_trip_temperature: t_trip,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_bimetal_bent_beyond_a_quarter_of_its_length_is_rejected() {
+        let mut p = Params::default();
+        let pole = Pole::new(p.clone()).unwrap();
+        let ok = calibrate(&p, &pole).unwrap();
+        let bent = p.bimetal.free_deflection(ok.bimetal_trip_temperature);
+        assert!(bent > 0.0 && bent < 0.1 * p.bimetal.length, "{bent}");
+        // five times the default bends it 5 x 2.1 mm, past the 10 mm bound
+        p.bimetal.specific_deflection *= 5.0;
+        let pole = Pole::new(p.clone()).unwrap();
+        match calibrate(&p, &pole) {
+            Err(CalibrationError::TooMuchDeflection { deflection, length }) => {
+                assert!(deflection > MAX_DEFLECTION_RATIO * length);
+                assert_eq!(length, p.bimetal.length);
+            }
+            other => panic!("expected TooMuchDeflection, got {other:?}"),
+        }
+    }
 }

@@ -71,6 +71,13 @@ const CREEP_TOL: f64 = 1e-9;
 const CREEP_MAX_SLIDE: f64 = 2e-5;
 /// Largest change of the bimetal push in one accepted increment of the creep path, N.
 const CREEP_MAX_PUSH: f64 = 0.2;
+/// Most increments (static solves) one continuation of the creep path may take: a backstop that
+/// makes every continuation end. With a bimetal bent far beyond what the mechanism allows (a specific
+/// deflection 1000 times the default, found by a parameter fuzz; the calibration now refuses it) the
+/// halving and doubling of the increment went on for minutes inside fmi2ExitInitializationMode.
+/// Measured in tests/breaker_creep.rs and tests/breaker_release.rs: at most 104 increments per
+/// continuation, 1687 in the diagnostic frictionless path into the latch face's edge ramp.
+const CREEP_MAX_INCREMENTS: usize = 10_000;
 /// Free-deflection change below which the held creep equilibrium is not solved again, m (a push of
 /// 0.45 mN on the bimetal tip): the release is then located to within this much deflection.
 const CREEP_SKIP: f64 = 2e-8;
@@ -541,6 +548,12 @@ pub enum Creep {
         kappa: f64,
         /// Why the path ends there.
         reason: LimitReason,
+    },
+    /// The continuation took the most increments allowed (10 000) without reaching the target: the
+    /// held state is the last equilibrium, at curvature `kappa` (1/m).
+    Stalled {
+        /// Curvature of the last equilibrium, 1/m.
+        kappa: f64,
     },
 }
 
@@ -1326,7 +1339,15 @@ impl Mechanism {
                     slip: true,
                     ..drive_at(end)
                 };
-                if let Creep::Limit { kappa, .. } = self.creep(end, &d, None) {
+                let creep = self.creep(end, &d, None);
+                if let Creep::Stalled { kappa } = creep {
+                    return Err(MechanismError::Model(format!(
+                        "the latched creep path makes no progress: {CREEP_MAX_INCREMENTS} static \
+                         solves from the bimetal curvature {kappa:.6e} 1/m towards {:.6e} 1/m",
+                        d.kappa
+                    )));
+                }
+                if let Creep::Limit { kappa, .. } = creep {
                     // the time at which the linear deflection of the interval reaches the limit point
                     let (ka, kb) = (kappa_at(t0), kappa_at(t1));
                     let tr = if kb > ka {
@@ -1528,8 +1549,13 @@ impl Mechanism {
         let tol = self.creep_tolerance();
         let mut h = target - self.st.creep_kappa;
         let mut streak = 0;
+        let mut increments = 0;
         while self.st.creep_kappa != target {
             let k0 = self.st.creep_kappa;
+            increments += 1;
+            if increments > CREEP_MAX_INCREMENTS {
+                return Creep::Stalled { kappa: k0 };
+            }
             let k = if (target - k0).abs() <= h.abs() {
                 target
             } else {
@@ -1617,14 +1643,28 @@ impl Mechanism {
             kappa: self.loads.kappa(gap.max(0.0)),
             slip: true,
         };
-        if probe.creep(0.0, &touch, None) != Creep::Held {
-            return Err(MechanismError::Model(
-                "the bimetal cannot reach the trip bar in static equilibrium".into(),
-            ));
+        match probe.creep(0.0, &touch, None) {
+            Creep::Held => {}
+            Creep::Stalled { .. } => {
+                return Err(MechanismError::Model(format!(
+                    "the bimetal's approach to the trip bar ({:.3} mm of free deflection) makes no \
+                     progress in {CREEP_MAX_INCREMENTS} static solves",
+                    gap * 1e3
+                )));
+            }
+            Creep::Limit { .. } => {
+                return Err(MechanismError::Model(
+                    "the bimetal cannot reach the trip bar in static equilibrium".into(),
+                ));
+            }
         }
         let (trace, end) = probe.creep_path(5e-4, gap + 1e-2, true, false);
         match (end, trace.last()) {
             (Creep::Limit { .. }, Some(p)) => Ok((p.free_deflection - gap, p.push)),
+            (Creep::Stalled { kappa }, _) => Err(MechanismError::Model(format!(
+                "the latched creep path makes no progress: {CREEP_MAX_INCREMENTS} static solves \
+                 at the bimetal curvature {kappa:.6e} 1/m"
+            ))),
             _ => Err(MechanismError::Model(
                 "the latched creep path has no limit point within 10 mm of bimetal deflection"
                     .into(),

@@ -177,10 +177,12 @@ pub enum AdvanceError {
         reason: String,
     },
     /// The conductor reached the melting point of copper: the model is outside its validity.
-    /// The state is left valid at `time`.
+    /// The state is left valid at `time`, the start of the advance.
     Melting {
-        /// Last time at which the state is valid, s.
+        /// Last time at which the state is valid, s (the start of the advance).
         time: f64,
+        /// Start of the thermal sub-step in which the conductor would melt, s.
+        from: f64,
         /// Conductor temperature the next sub-step would have reached, K.
         temperature: f64,
     },
@@ -193,10 +195,15 @@ impl std::fmt::Display for AdvanceError {
                 f,
                 "at t = {time} s the mechanism could not be advanced: {reason}"
             ),
-            Self::Melting { time, temperature } => write!(
+            Self::Melting {
+                time,
+                from,
+                temperature,
+            } => write!(
                 f,
-                "at t = {time} s the conductor would reach {temperature:.1} K, above the melting point of \
-                 copper: the pole is destroyed and the model cannot continue"
+                "in the thermal sub-step from t = {from} s the conductor would reach {temperature:.1} K, \
+                 above the melting point of copper: the pole is destroyed and the model cannot \
+                 continue (its state is kept at t = {time} s, the start of the step)"
             ),
         }
     }
@@ -557,11 +564,15 @@ impl Breaker {
                 break trial;
             };
             if next[CONDUCTOR] >= self.params().conductor_melting_temperature {
-                self.state.current = current_at(t);
-                self.state.current_derivative = 0.0;
+                // the whole state back at t0 (temperatures, i2t, current and the mechanism, which
+                // has not moved yet): the state is consistent only there
+                let temperature = next[CONDUCTOR];
+                self.state = saved;
+                self.mech.rollback();
                 return Err(AdvanceError::Melting {
-                    time: t,
-                    temperature: next[CONDUCTOR],
+                    time: t0,
+                    from: t,
+                    temperature,
                 });
             }
             let t_end = if h >= remaining { t1 } else { t + h };

@@ -83,6 +83,21 @@ def test_extreme_values_are_shown_in_exponent_notation(make_slave, vrs):
     expect_error(s, lambda: s.fmu.setReal([vrs["bimetal.youngs_modulus"]], [-1e300]), "value -1e300 rejected")
 
 
+def test_a_bimetal_bent_beyond_its_model_is_refused_at_initialization_and_reset_recovers(make_slave, vrs):
+    # 1000 x the specific deflection of the default strip: found by a parameter fuzz, where it kept
+    # fmi2ExitInitializationMode busy for minutes in the static creep path; refused at the calibration
+    s = make_slave()
+    f = s.fmu
+    f.setupExperiment(startTime=0.0)
+    f.setReal([vrs["bimetal.specific_deflection"]], [0.02])
+    f.enterInitializationMode()
+    expect_error(s, f.exitInitializationMode, "free tip deflection", "2074.7", "small-deflection",
+                 "bimetal.specific_deflection")
+    f.reset()
+    f = initialized(s, vrs)
+    f.doStep(0.0, 1.0)
+
+
 def test_step_past_stop_time_and_wrong_communication_point(make_slave, vrs):
     s = make_slave()
     f = initialized(s, vrs, stop=1.0)
@@ -155,8 +170,11 @@ def test_melting_conductor_is_a_discard_with_terminated_status(make_slave, vrs):
     assert "discard" in str(e.value)
     assert f.getBooleanStatus(3)  # fmi2Terminated
     last = f.getRealStatus(2)  # fmi2LastSuccessfulTime
-    assert t <= last < t + 0.5
-    assert "melting point" in s.text()
+    # the state is that of the start of the failed step, consistent in every part: the Joule
+    # integral of the constant 30 kA up to that time, the conductor below its melting point
+    assert last == t
+    assert "melting point" in s.text() and f"kept at t = {t:g} s" in s.text()
+    assert f.getReal([vrs["i2t"]])[0] == pytest.approx(30e3**2 * last, rel=1e-12)
     assert f.getReal([vrs["temperature.conductor"]])[0] < 1357.77
     f.reset()
     f = initialized(s, vrs)
