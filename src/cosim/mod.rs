@@ -264,7 +264,9 @@ impl Simulation {
         if self.dirty {
             let mut b =
                 Breaker::new(self.params.clone(), &self.model).map_err(CosimError::Build)?;
+            // the inputs set before the build (the current, and its slope for the first step) carry over
             b.state.current = self.breaker.state.current;
+            b.state.current_derivative = self.breaker.state.current_derivative;
             self.breaker = b;
             self.dirty = false;
         }

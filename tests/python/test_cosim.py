@@ -153,6 +153,19 @@ def test_input_derivative_is_used_inside_the_step(make_slave, vrs):
     assert f.getReal([vrs["current"]])[0] == pytest.approx(2000.0)
 
 
+def test_input_derivative_set_during_initialization_is_used_in_the_first_step(make_slave, vrs):
+    # the same ramp, its value and slope set in initialization mode (the model is built at
+    # fmi2ExitInitializationMode: both inputs must survive the build)
+    f = make_slave().fmu
+    f.setupExperiment(startTime=0.0)
+    f.enterInitializationMode()
+    f.setReal([vrs["current"]], [0.0])
+    f.setRealInputDerivatives([vrs["current"]], [1], [2e6])
+    f.exitInitializationMode()
+    f.doStep(0.0, 1e-3)
+    assert f.getReal([vrs["i2t"]])[0] == pytest.approx(2e6**2 * 1e-9 / 3, rel=1e-12)
+
+
 def test_variable_communication_steps_land_on_the_requested_times(make_slave, vrs):
     f = initialized(make_slave(), vrs, stop=10.0)
     t = 0.0
