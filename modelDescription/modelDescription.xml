@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FlexTrip" guid="{c77285d1-e7e9-7c23-25c7-5ffd41b5150f}" description="Trip mechanism of a 160 A moulded-case circuit breaker pole: electro-thermal-magnetic release physics, current in, forces, temperatures, voltage and trip state out" version="0.1.0" generationTool="flextrip 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FlexTrip" guid="{4b3a9aa2-94d5-68e2-7993-b64a8624670d}" description="Trip mechanism of a 160 A moulded-case circuit breaker pole: electro-thermal-magnetic release physics, current in, forces, temperatures, voltage and trip state out" version="0.1.0" generationTool="flextrip 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FlexTrip" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="A">
@@ -39,6 +39,16 @@
     </Unit>
     <Unit name="N.m">
       <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="N.m/rad">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+      <DisplayUnit name="N/mm" factor="0.001" offset="0"/>
     </Unit>
     <Unit name="Ohm">
       <BaseUnit kg="1" m="2" s="-3" A="-2"/>
@@ -355,6 +365,21 @@
     <ScalarVariable name="arc.min_current" valueReference="1116" description="Minimum arc current: no arc below it, re-strike above it through an open pole" causality="parameter" variability="fixed">
       <Real declaredType="ElectricCurrent" unit="A" min="0.001" max="100" start="0.5"/>
     </ScalarVariable>
+    <ScalarVariable name="spring.main.stiffness" valueReference="1201" description="Rate of the main spring J-B (paper: k_main = 14.4 N/mm); replaces the model file's main_spring stiffness" causality="parameter" variability="fixed">
+      <Real unit="N/m" start="14400"/>
+    </ScalarVariable>
+    <ScalarVariable name="spring.main.initial_tension" valueReference="1202" description="Initial tension of the close-wound main spring (its tension at the free length); replaces the model file's main_spring preload" causality="parameter" variability="fixed">
+      <Real declaredType="Force" unit="N" min="0" max="1000" start="20"/>
+    </ScalarVariable>
+    <ScalarVariable name="spring.main.damping" valueReference="1203" description="Damping of the main spring (paper: 1.1e-4 N s/mm)" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" min="0" max="100" start="0.11"/>
+    </ScalarVariable>
+    <ScalarVariable name="spring.contact.stiffness" valueReference="1204" description="Rate of the contact spring between main shaft and contact arm" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="spring.contact.preload" valueReference="1205" description="Contact-spring torque at the arm stop; with the 3 deg over-travel it sets the closed contact force (calibration.contact_force, default 19 N)" causality="parameter" variability="fixed">
+      <Real declaredType="Torque" unit="N.m" min="0" max="10" start="0.31448"/>
+    </ScalarVariable>
     <ScalarVariable name="calibration.tripbar_gap" valueReference="2001" description="Dial gap between bimetal tip and trip bar, calibrated from Ir" causality="calculatedParameter" variability="fixed">
       <Real declaredType="Length" unit="m" displayUnit="mm"/>
     </ScalarVariable>
@@ -450,16 +475,16 @@
       <Unknown index="29"/>
       <Unknown index="30"/>
       <Unknown index="31"/>
-      <Unknown index="78"/>
-      <Unknown index="79"/>
-      <Unknown index="80"/>
-      <Unknown index="81"/>
-      <Unknown index="82"/>
       <Unknown index="83"/>
       <Unknown index="84"/>
       <Unknown index="85"/>
       <Unknown index="86"/>
       <Unknown index="87"/>
+      <Unknown index="88"/>
+      <Unknown index="89"/>
+      <Unknown index="90"/>
+      <Unknown index="91"/>
+      <Unknown index="92"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

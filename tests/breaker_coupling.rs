@@ -190,3 +190,17 @@ fn default_mechanism_survives_a_forced_20_ka_current() {
     );
     assert!(sep < b.state.trip_time + 1e-3);
 }
+
+#[test]
+fn a_spring_parameter_without_its_spring_in_the_model_is_an_error() {
+    // the minimal model's arm sits fixed on the shaft: no `contact_spring` for spring.contact.* to
+    // act on; at their start values they are not applied, any other value is refused
+    let mut p = Params::default();
+    p.springs.contact_preload = 0.4;
+    let e = Breaker::new(p, &model()).expect_err("refused");
+    assert!(
+        e.to_string()
+            .contains("no rotational spring `contact_spring`"),
+        "{e}"
+    );
+}

@@ -271,6 +271,35 @@ fn the_files_rtol_and_rho_inf_equal_the_start_values_of_the_fmi_parameters_that_
 }
 
 #[test]
+fn the_files_springs_equal_the_start_values_of_the_spring_parameters_that_replace_them() {
+    use flextrip::mbd::model_file::ForceSpec;
+    let (m, p) = (model(), flextrip::breaker::Params::default().springs);
+    let named = |name: &str| m.forces.iter().find(|f| f.name() == Some(name));
+    let Some(ForceSpec::Spring {
+        stiffness: k,
+        damping: c,
+        preload: f0,
+        ..
+    }) = named("main_spring")
+    else {
+        panic!("no spring `main_spring` in the model file");
+    };
+    assert_eq!(
+        (*k, *f0, *c),
+        (p.main_stiffness, p.main_initial_tension, p.main_damping)
+    );
+    let Some(ForceSpec::RotationalSpring {
+        stiffness: kr,
+        preload: m0,
+        ..
+    }) = named("contact_spring")
+    else {
+        panic!("no rotational spring `contact_spring` in the model file");
+    };
+    assert_eq!((*kr, *m0), (p.contact_stiffness, p.contact_preload));
+}
+
+#[test]
 fn the_files_mode_counts_equal_the_start_value_of_flex_modes_that_replaces_them() {
     // the FMU gives every flexible beam `flex.modes` fixed-interface modes; the file says the same
     // count, so that this file's engine runs (the tests here, `flextrip simulate`) are the FMU's model

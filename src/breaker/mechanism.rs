@@ -32,9 +32,10 @@
 //! A dynamic phase of a latched mechanism that has come to rest with all loads below their thresholds
 //! (a blow-open that re-closed, an armature pull that fell back) returns to Static.
 
+use crate::breaker::params::Springs;
 use crate::flex::{FlexBodySpec, ProjectedLoad, Section};
 use crate::math::{Vec2, cross, rot};
-use crate::mbd::model_file::{BuildOptions, ModelFile};
+use crate::mbd::model_file::{BuildOptions, ForceSpec, ModelFile};
 use crate::mbd::{
     ConstraintEval, ConstraintKind, Direction, EventResponse, EventSource, ForceElement,
     Integrator, MbdError, MbsProblem, Settings, Stop, System, Topology,
@@ -103,6 +104,9 @@ pub struct Options {
     pub rtol: f64,
     /// Spectral radius at infinity of generalized-alpha.
     pub rho_inf: f64,
+    /// The main and contact springs, replacing the file's `main_spring` and `contact_spring`
+    /// (`None`: as in the file).
+    pub springs: Option<Springs>,
 }
 
 /// The loads' parameters that the breaker owns.
@@ -655,6 +659,63 @@ struct Backup {
     integ: crate::mbd::State,
 }
 
+/// Writes the FMU's spring parameters into the model's `main_spring` and `contact_spring`. A model
+/// without one of them (the minimal test model has no contact spring) runs with its own springs as
+/// long as the parameters keep their start values.
+fn set_springs(model: &mut ModelFile, sp: &Springs) -> Result<(), MechanismError> {
+    let mut main = false;
+    let mut contact = false;
+    for f in &mut model.forces {
+        match f {
+            ForceSpec::Spring {
+                name: Some(n),
+                stiffness,
+                damping,
+                preload,
+                ..
+            } if n == "main_spring" => {
+                *stiffness = sp.main_stiffness;
+                *damping = sp.main_damping;
+                *preload = sp.main_initial_tension;
+                main = true;
+            }
+            ForceSpec::RotationalSpring {
+                name: Some(n),
+                stiffness,
+                preload,
+                ..
+            } if n == "contact_spring" => {
+                *stiffness = sp.contact_stiffness;
+                *preload = sp.contact_preload;
+                contact = true;
+            }
+            _ => {}
+        }
+    }
+    // a model without the named spring keeps its own springs; a value other than the start value
+    // would then act on nothing, which is an error rather than silently ignored
+    let d = Springs::default();
+    let main_set = (sp.main_stiffness, sp.main_initial_tension, sp.main_damping)
+        != (d.main_stiffness, d.main_initial_tension, d.main_damping);
+    if !main && main_set {
+        return Err(MechanismError::Model(
+            "spring.main.* differ from their start values, but the model has no spring `main_spring` \
+             (type \"spring\") to apply them to"
+                .into(),
+        ));
+    }
+    let contact_set =
+        (sp.contact_stiffness, sp.contact_preload) != (d.contact_stiffness, d.contact_preload);
+    if !contact && contact_set {
+        return Err(MechanismError::Model(
+            "spring.contact.* differ from their start values, but the model has no rotational \
+             spring `contact_spring` (type \"rotational_spring\") to apply them to"
+                .into(),
+        ));
+    }
+    Ok(())
+}
+
 fn need<T>(x: Option<T>, what: &str) -> Result<T, MechanismError> {
     x.ok_or_else(|| MechanismError::Model(format!("the breaker needs {what}")))
 }
@@ -687,6 +748,9 @@ impl Mechanism {
         model.settings.rtol = opt.rtol;
         model.settings.rho_inf = opt.rho_inf;
         model.settings.h_max = model.settings.h_max.max(MAX_STEP);
+        if let Some(sp) = &opt.springs {
+            set_springs(&mut model, sp)?;
+        }
         let bim_entry = need(
             model
                 .flex_bodies

@@ -279,6 +279,7 @@ impl Breaker {
             modes: Some(params.flex_modes as usize),
             rtol: params.solver_rtol,
             rho_inf: params.solver_rho_inf,
+            springs: Some(params.springs),
         };
         let lp = LoadParams {
             contact: params.contact.clone(),

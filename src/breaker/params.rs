@@ -63,6 +63,9 @@ pub struct Params {
     pub solver_rho_inf: f64,
     /// The arc between the opening contacts (DESIGN 5.6).
     pub arc: ArcParams,
+    /// The mechanism's main and contact springs (DESIGN 4.3 `spring.*`): they replace the values of
+    /// the model file's `main_spring` and `contact_spring`, whose defaults these are.
+    pub springs: Springs,
 
     /// The magnetic circuit of the instantaneous release.
     pub magnet: MagneticCircuit,
@@ -143,6 +146,7 @@ impl Default for Params {
             solver_rtol: 1e-6,
             solver_rho_inf: 0.8,
             arc: ArcParams::default(),
+            springs: Springs::default(),
             magnet: MagneticCircuit {
                 turns: 1.0,
                 pole_area: 1.2e-4,
@@ -179,5 +183,35 @@ impl Params {
     #[must_use]
     pub fn ii(&self) -> f64 {
         self.setting_instantaneous * self.rated_current
+    }
+}
+
+/// The mechanism's springs that the FMU exposes as parameters (DESIGN 4.3, 5.1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Springs {
+    /// Rate of the main spring J-B, N/m (paper: k_main = 14.4 N/mm).
+    pub main_stiffness: f64,
+    /// Initial tension of the close-wound main spring, N (its tension at the free length).
+    pub main_initial_tension: f64,
+    /// Damping of the main spring, N s/m (paper: 1.1e-4 N s/mm).
+    pub main_damping: f64,
+    /// Rate of the contact spring between shaft and arm, N m/rad.
+    pub contact_stiffness: f64,
+    /// Torque of the contact spring at the arm stop (its free angle), N m: with the 3 deg over-travel
+    /// it sets the closed contact force F_K (calculated parameter `calibration.contact_force`).
+    pub contact_preload: f64,
+}
+
+impl Default for Springs {
+    /// The values of the default model file `fmu/resources/mccb.toml` (tests/breaker_mechanism.rs
+    /// checks that they agree).
+    fn default() -> Self {
+        Self {
+            main_stiffness: 14400.0,
+            main_initial_tension: 20.0,
+            main_damping: 0.11,
+            contact_stiffness: 0.5,
+            contact_preload: 0.31448,
+        }
     }
 }

@@ -4,7 +4,8 @@
 //!
 //! Value references are allocated in ranges per subsystem and never reused: 1 input; 100-199 forces;
 //! 200-299 electrical; 300-399 temperatures; 400-499 trip state; 500-599 solver statistics; 600-699
-//! contact kinematics and flexibility; 700-799 arc; 1000-1999 parameters; 2000-2999 calculated
+//! contact kinematics and flexibility; 700-799 arc; 1000-1999 parameters (1200-1299 the mechanism's
+//! springs); 2000-2999 calculated
 //! parameters. Retired references (not reused): 1010 (`contact.force` was a parameter; F_K now comes
 //! from the mechanism, output 607), 1030 and 1055 (`bimetal.length`, `armature.gap` are geometry of the
 //! mechanism model, now calculated parameters 2006 and 2007).
@@ -337,6 +338,11 @@ pub static VARIABLES: &[Variable] = &[
     param("arc.time_constant", 1114, Some("s"), "Time constant of the first-order lag of the arc voltage", |p| p.arc.tau, |p, v| p.arc.tau = v, Closed(1e-7, 1e-2)),
     param("arc.min_gap", 1115, Some("m"), "Minimum contact gap for extinction at a current zero", |p| p.arc.min_gap, |p, v| p.arc.min_gap = v, Closed(0.0, 0.05)),
     param("arc.min_current", 1116, Some("A"), "Minimum arc current: no arc below it, re-strike above it through an open pole", |p| p.arc.min_arc_current, |p, v| p.arc.min_arc_current = v, Closed(1e-3, 100.0)),
+    param("spring.main.stiffness", 1201, Some("N/m"), "Rate of the main spring J-B (paper: k_main = 14.4 N/mm); replaces the model file's main_spring stiffness", |p| p.springs.main_stiffness, |p, v| p.springs.main_stiffness = v, Positive),
+    param("spring.main.initial_tension", 1202, Some("N"), "Initial tension of the close-wound main spring (its tension at the free length); replaces the model file's main_spring preload", |p| p.springs.main_initial_tension, |p, v| p.springs.main_initial_tension = v, Closed(0.0, 1000.0)),
+    param("spring.main.damping", 1203, Some("N.s/m"), "Damping of the main spring (paper: 1.1e-4 N s/mm)", |p| p.springs.main_damping, |p, v| p.springs.main_damping = v, Closed(0.0, 100.0)),
+    param("spring.contact.stiffness", 1204, Some("N.m/rad"), "Rate of the contact spring between main shaft and contact arm", |p| p.springs.contact_stiffness, |p, v| p.springs.contact_stiffness = v, Positive),
+    param("spring.contact.preload", 1205, Some("N.m"), "Contact-spring torque at the arm stop; with the 3 deg over-travel it sets the closed contact force (calibration.contact_force, default 19 N)", |p| p.springs.contact_preload, |p, v| p.springs.contact_preload = v, Closed(0.0, 10.0)),
     calculated("calibration.tripbar_gap", 2001, Some("m"), "Dial gap between bimetal tip and trip bar, calibrated from Ir", |b| Real(b.calibration().tripbar_gap)),
     calculated("calibration.armature_preload", 2002, Some("N"), "Preload of the armature return spring, calibrated from Ii", |b| Real(b.calibration().armature_preload)),
     calculated("calibration.magnetic_threshold", 2003, Some("A"), "Peak current at which the armature moves (sqrt(2) Ii)", |b| Real(b.calibration().magnetic_threshold)),

@@ -4,6 +4,8 @@ events are logged in category logEvents."""
 import math
 import re
 
+import pytest
+
 from conftest import require
 
 
@@ -147,3 +149,35 @@ def test_the_1_2_ii_trip_runs_through_at_communication_steps_from_1_us_to_0_1_ms
             assert abs((op.separation - op.trip_time) - (ref.separation - ref.trip_time)) <= op.h + 20e-6, \
                 (op.h, op.separation, ref.separation)
             assert abs(op.max_speed / ref.max_speed - 1) < 0.02, (op.h, op.max_speed, ref.max_speed)
+
+
+def test_the_spring_parameters_act_on_the_mechanism(package):
+    """DESIGN 4.3: the springs of section 5.1 are parameters under dotted names. A stiffer main spring
+    opens faster; a larger contact-spring preload presses the contacts harder (the closed contact
+    force is the calculated parameter calibration.contact_force); the start values are the model
+    file's, so setting them changes nothing."""
+    from flextrip_tools import scenarios
+    require(package.vr, "spring.main.stiffness", "spring.contact.preload", *scenarios.NEEDS_OPENING)
+    start = {v.name: float(v.start) for v in package.md.modelVariables if v.name.startswith("spring.")}
+    assert start == {"spring.main.stiffness": 14400.0, "spring.main.initial_tension": 20.0,
+                     "spring.main.damping": 0.11, "spring.contact.stiffness": 0.5,
+                     "spring.contact.preload": 0.31448}
+    base = scenarios.instantaneous_opening(package, True, after_release=6e-3)
+    same = scenarios.instantaneous_opening(package, True, after_release=6e-3, params=start)
+    assert same.y["contact.angle"].tolist() == base.y["contact.angle"].tolist()
+    stiff = scenarios.instantaneous_opening(package, True, after_release=6e-3,
+                                            params={"spring.main.stiffness": 1.2 * 14400.0})
+    print(f"\nmain spring 14.4 / 17.28 N/mm: separation +{(base.separation - base.trip_time) * 1e3:.3f} / "
+          f"+{(stiff.separation - stiff.trip_time) * 1e3:.3f} ms, max contact speed {base.max_speed:.3f} / "
+          f"{stiff.max_speed:.3f} m/s")
+    assert stiff.max_speed > base.max_speed
+    assert stiff.separation - stiff.trip_time < base.separation - base.trip_time
+    fk = []
+    for p in ({}, {"spring.contact.preload": 1.2 * 0.31448}):
+        b = package.instance("fk", p)
+        fk.append(b.get("calibration.contact_force")[0])
+        b.close()
+    print(f"closed contact force {fk[0]:.3f} N, with 1.2 x the contact-spring preload {fk[1]:.3f} N")
+    # F_K r_K carries the preload change: 0.2 x 0.31448 N m over r_K = 18 mm is 3.49 N more
+    assert fk[0] == pytest.approx(19.0, abs=0.01)
+    assert fk[1] - fk[0] == pytest.approx(0.2 * 0.31448 / 0.018, rel=0.02)
