@@ -19,6 +19,7 @@ from fmpy.fmi2 import (
     fmi2True,
     fmi2Warning,
 )
+from fmpy.fmi1 import FMICallException
 from fmpy.logging import addLoggerProxy
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -72,11 +73,18 @@ class Breaker:
             self.f.instantiate(callbacks=self._callbacks, loggingOn=True)
         else:
             self.f.instantiate()
-        self.f.setupExperiment(startTime=start, stopTime=stop)
-        for k, v in params.items():
-            self.set(k, v)
-        self.f.enterInitializationMode()
-        self.f.exitInitializationMode()
+        try:
+            self.f.setupExperiment(startTime=start, stopTime=stop)
+            for k, v in params.items():
+                self.set(k, v)
+            self.f.enterInitializationMode()
+            self.f.exitInitializationMode()
+        except FMICallException as e:
+            # the FMU's own reason (with log=True) travels with the exception; the instance is freed
+            errors = [m for status, _, m in self.messages if status >= 2]
+            e.fmu_message = errors[-1] if errors else None
+            self.f.freeInstance()
+            raise
         self.t = start
         self.timing = timing
         self.dostep_times: list[float] = []
