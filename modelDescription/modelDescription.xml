@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FlexTrip" guid="{4b3a9aa2-94d5-68e2-7993-b64a8624670d}" description="Trip mechanism of a 160 A moulded-case circuit breaker pole: electro-thermal-magnetic release physics, current in, forces, temperatures, voltage and trip state out" version="0.1.0" generationTool="flextrip 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FlexTrip" guid="{6a30a22e-3102-82c3-d60f-349a2447cead}" description="Trip mechanism of a 160 A moulded-case circuit breaker pole: electro-thermal-magnetic release physics, current in, forces, temperatures, voltage and trip state out" version="0.1.0" generationTool="flextrip 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FlexTrip" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="A">
@@ -77,6 +77,9 @@
     </Unit>
     <Unit name="V/m">
       <BaseUnit kg="1" m="1" s="-3" A="-1"/>
+    </Unit>
+    <Unit name="V/s">
+      <BaseUnit kg="1" m="2" s="-4" A="-1"/>
     </Unit>
     <Unit name="W/K">
       <BaseUnit kg="1" m="2" s="-3" K="-1"/>
@@ -365,6 +368,18 @@
     <ScalarVariable name="arc.min_current" valueReference="1116" description="Minimum arc current: no arc below it, re-strike above it through an open pole" causality="parameter" variability="fixed">
       <Real declaredType="ElectricCurrent" unit="A" min="0.001" max="100" start="0.5"/>
     </ScalarVariable>
+    <ScalarVariable name="arc.law" valueReference="1117" description="Arc voltage law: 0 the lagged electrode, column and splitter-plate law (DESIGN 5.6), 1 Modelica OpenerWithArc, u = min(Vmax, V0 + dVdt (t - t_separation)) sign(i) until the current zero (arc.opener.*)" causality="parameter" variability="fixed">
+      <Integer min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="arc.opener.v0" valueReference="1118" description="OpenerWithArc law: arc voltage V0 at the separation (Modelica: 30 V)" causality="parameter" variability="fixed">
+      <Real declaredType="ElectricPotential" unit="V" min="0" max="10000" start="30"/>
+    </ScalarVariable>
+    <ScalarVariable name="arc.opener.dvdt" valueReference="1119" description="OpenerWithArc law: rise dVdt of the arc voltage (Modelica: 10e3 V/s)" causality="parameter" variability="fixed">
+      <Real unit="V/s" start="10000"/>
+    </ScalarVariable>
+    <ScalarVariable name="arc.opener.vmax" valueReference="1120" description="OpenerWithArc law: largest arc voltage Vmax, at least V0 (Modelica: 60 V)" causality="parameter" variability="fixed">
+      <Real declaredType="ElectricPotential" unit="V" min="0" max="10000" start="60"/>
+    </ScalarVariable>
     <ScalarVariable name="spring.main.stiffness" valueReference="1201" description="Rate of the main spring J-B (paper: k_main = 14.4 N/mm); replaces the model file's main_spring stiffness" causality="parameter" variability="fixed">
       <Real unit="N/m" start="14400"/>
     </ScalarVariable>
@@ -475,16 +490,16 @@
       <Unknown index="29"/>
       <Unknown index="30"/>
       <Unknown index="31"/>
-      <Unknown index="83"/>
-      <Unknown index="84"/>
-      <Unknown index="85"/>
-      <Unknown index="86"/>
       <Unknown index="87"/>
       <Unknown index="88"/>
       <Unknown index="89"/>
       <Unknown index="90"/>
       <Unknown index="91"/>
       <Unknown index="92"/>
+      <Unknown index="93"/>
+      <Unknown index="94"/>
+      <Unknown index="95"/>
+      <Unknown index="96"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -9,7 +9,7 @@ use super::mechanism::{self, LoadParams, MechEvent, MechState, Mechanism, Mechan
 use super::params::Params;
 use super::pole::Pole;
 use crate::mbd::model_file::ModelFile;
-use crate::physics::arc::{ArcEvent, ArcEvents, ArcPhase, ArcState, ArcStep};
+use crate::physics::arc::{ArcEvent, ArcEvents, ArcLaw, ArcPhase, ArcState, ArcStep};
 use crate::physics::thermal::{BIMETAL, CONDUCTOR, NODES, ThermalError};
 
 /// Largest temperature change of any node in one accepted thermal sub-step, K. Bounds the error of
@@ -228,6 +228,7 @@ impl std::fmt::Display for BuildError {
             Self::Thermal(e) => e.fmt(f),
             Self::Calibration(e) => e.fmt(f),
             Self::Mechanism(e) => e.fmt(f),
+            Self::Arc(e) if e.starts_with("arc") => f.write_str(e),
             Self::Arc(e) => write!(f, "arc: {e}"),
         }
     }
@@ -270,10 +271,21 @@ impl Breaker {
     /// cannot be built.
     pub fn new(params: Params, model: &ModelFile) -> Result<Self, BuildError> {
         let mut params = params;
+        params.arc.law = if params.arc_law == 1 {
+            let [v0, dvdt, vmax] = params.opener;
+            if vmax < v0 {
+                return Err(BuildError::Arc(format!(
+                    "arc.opener.vmax = {vmax} V is below arc.opener.v0 = {v0} V"
+                )));
+            }
+            ArcLaw::Opener { v0, dvdt, vmax }
+        } else {
+            ArcLaw::Lagged
+        };
         params
             .arc
             .validate()
-            .map_err(|e| BuildError::Arc(format!("{e:?}")))?;
+            .map_err(|e| BuildError::Arc(e.to_string()))?;
         let opts = mechanism::Options {
             flexible: params.flexible,
             modes: Some(params.flex_modes as usize),

@@ -63,6 +63,13 @@ pub struct Params {
     pub solver_rho_inf: f64,
     /// The arc between the opening contacts (DESIGN 5.6).
     pub arc: ArcParams,
+    /// The arc's voltage law as the FMU parameter `arc.law` sets it: 0 the lagged law of DESIGN 5.6,
+    /// 1 Modelica's `OpenerWithArc` with [`Params::opener`] (DESIGN 5.6: for comparison with that
+    /// model). The breaker writes it into [`ArcParams::law`] when it is built.
+    pub arc_law: u32,
+    /// V0 (V), dVdt (V/s) and Vmax (V) of the `OpenerWithArc` law (Modelica's start values 30 V,
+    /// 10e3 V/s, 60 V).
+    pub opener: [f64; 3],
     /// The mechanism's main and contact springs (DESIGN 4.3 `spring.*`): they replace the values of
     /// the model file's `main_spring` and `contact_spring`, whose defaults these are.
     pub springs: Springs,
@@ -146,6 +153,8 @@ impl Default for Params {
             solver_rtol: 1e-6,
             solver_rho_inf: 0.8,
             arc: ArcParams::default(),
+            arc_law: 0,
+            opener: [30.0, 10e3, 60.0],
             springs: Springs::default(),
             magnet: MagneticCircuit {
                 turns: 1.0,

@@ -95,3 +95,41 @@ def test_the_interruption_is_logged(sc):
     assert any("ignit" in m.lower() for m in ev)
     assert any("extinct" in m.lower() or "extinguish" in m.lower() for m in ev)
     assert not any("strike" in m.lower() for m in ev), "the interrupted pole re-struck"
+
+
+def test_the_modelica_opener_with_arc_law_can_replace_the_lagged_arc(package):
+    """DESIGN 5.6: a mode with the Modelica OpenerWithArc law (V0, dVdt, Vmax) for comparison with
+    that model: u = min(Vmax, V0 + dVdt (t - t_separation)) sign(i) until the current zero. The 1.2 Ii
+    trip, open loop (a current source): the pole voltage follows that law up to the resistive drop of the
+    current path, against the 300 V and more of the default law's splitter plates."""
+    require(package.vr, "arc.law", "arc.opener.v0", "voltage", *scenarios.NEEDS_OPENING)
+    default = scenarios.instantaneous_opening(package, True, after_release=6e-3)
+    opener = scenarios.instantaneous_opening(package, True, after_release=6e-3, params={"arc.law": 1})
+    v, t = opener.y["voltage"], opener.t
+    i = opener.y["current"]
+    ts = opener.separation
+    law = [min(60.0, 30.0 + 10e3 * (tk - ts)) for tk in t]
+    arcing = [(k, abs(v[k])) for k in range(len(t)) if t[k] > ts + 20e-6 and abs(i[k]) > 100.0]
+    assert arcing, "no arcing points"
+    worst = max(abs(u - law[k]) for k, u in arcing)
+    td, vd, idf = default.t, default.y["voltage"], default.y["current"]
+    lagged = max(abs(vd[k]) for k in range(len(td))
+                 if default.separation < td[k] < default.separation + 3e-3 and abs(idf[k]) > 100.0)
+    print(f"\nOpenerWithArc: max |u| {max(u for _, u in arcing):.2f} V (Vmax 60 V), largest departure from "
+          f"min(Vmax, V0 + dVdt t) {worst:.3f} V; default law: max |u| {lagged:.1f} V in the 3 ms after "
+          f"the separation")
+    # the pole voltage adds the path's resistive drop (about 0.2 mOhm x 3 kA) to the arc's
+    assert worst < 1.5
+    assert lagged > 300.0
+
+
+def test_an_opener_vmax_below_v0_is_refused(make_slave, vrs):
+    s = make_slave()
+    f = s.fmu
+    f.setupExperiment(startTime=0.0)
+    f.setInteger([vrs["arc.law"]], [1])
+    f.setReal([vrs["arc.opener.vmax"]], [20.0])
+    f.enterInitializationMode()
+    with pytest.raises(Exception):
+        f.exitInitializationMode()
+    assert "arc.opener.vmax = 20 V is below arc.opener.v0 = 30 V" in s.text()
