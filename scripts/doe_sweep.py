@@ -10,7 +10,8 @@ the same path and this repository's scripts/ on its Python path).
 Per run: the latch release time, the contact separation, the first arrival at the open stop and the
 full opening (all after the release, ms), the maximum contact speed (m/s), the angle at the end (deg)
 and the closed contact force F_K (calculated parameter calibration.contact_force, N). A point whose
-parameters the FMU refuses is a row with the FMU's message, not the end of the sweep.
+parameters the FMU refuses is a row with the FMU's message, a point without a latch release a row
+that says so: neither ends the sweep.
 
     .venv/bin/python scripts/doe_sweep.py --param spring.main.stiffness=12000:18000:4 \\
         --param spring.contact.preload=0.28,0.31448,0.35 --variant both
@@ -79,7 +80,10 @@ def run_point(fmu, params, flexible, multiple, after):
         b.close()
     except FMICallException as e:
         # the FMU's own message (the last error it logged) says which parameter and why
-        row["error"] = getattr(e, "fmu_message", None) or str(e)
+        row["error"] = "refused by the FMU: " + (getattr(e, "fmu_message", None) or str(e))
+        return row
+    if math.isnan(op.trip_time):
+        row["error"] = f"no latch release within 0.2 s at {multiple:g} x Ii"
         return row
     ms = 1e3
     row.update({
@@ -197,7 +201,7 @@ def main():
     for r in rows:
         vals = "".join(f"{r[n]:>28g}" for n in names)
         if r["error"]:
-            print(f"{vals} {r['variant']:>9}  refused: {r['error']}")
+            print(f"{vals} {r['variant']:>9}  {r['error']}")
         else:
             print(f"{vals} {r['variant']:>9} {r['release_ms']:7.3f} ms {r['separation_ms']:8.3f} ms "
                   f"{r['open_stop_ms']:7.3f} ms {r['max_speed_m_s']:6.3f} m/s {r['contact_force_n']:6.2f} N")

@@ -32,7 +32,7 @@ def test_doe_sweep_runs_the_grid_on_a_dask_cluster_and_keeps_refused_points(fmu_
     assert float(stiff["max_speed_m_s"]) > float(soft["max_speed_m_s"])
     assert abs(float(soft["contact_force_n"]) - 19.0) < 0.01
     assert abs(float(stiff["contact_force_n"]) - 19.0) < 0.01
-    assert "refused" in r.stdout and "4 runs" in r.stdout
+    assert "refused by the FMU" in r.stdout and "4 runs" in r.stdout
 
 
 def test_doe_sweep_refuses_a_bad_parameter_spec(fmu_path, tmp_path):
