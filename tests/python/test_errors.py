@@ -66,7 +66,7 @@ def test_out_of_range_parameter(make_slave, vrs):
 
 def test_integer_parameters_declare_the_range_they_enforce(make_slave, model_description):
     ints = [v for v in model_description.modelVariables if v.type == "Integer" and v.causality == "parameter"]
-    assert {v.name for v in ints} == {"flex.modes", "arc.plates"}
+    assert {v.name for v in ints} == {"flex.modes", "arc.plates", "arc.law"}
     s = make_slave()
     for v in ints:
         lo, hi = int(v.min), int(v.max)
