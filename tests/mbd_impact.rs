@@ -152,3 +152,40 @@ fn a_stop_active_at_the_start_lets_go_when_the_forces_pull_it_off() {
     while let Stop::Event { .. } = integ.advance_to(&mut sys, 0.2).unwrap() {}
     assert_free_rise(integ.state(), k, 0.2);
 }
+
+/// A stop let go with its gap at the round-off level on the closed side, while the forces push the
+/// body straight back in: the gap never becomes positive, so it never crosses zero from the free side,
+/// and before session 14 the integrator let the body through the stop (in the 1.2 Ii trip the
+/// armature, released from its rest stop by a spurious lift-off while the returning trip bar pressed
+/// it on, turned 200 deg on its return spring). Here the ball starts 1e-12 m below the floor line,
+/// moving down at 0.1 m/s under gravity: the first accepted step finds it below the inactive stop by
+/// more than the coordinate tolerance, the integrator takes that as the missed crossing, and the ball
+/// bounces (restitution 0.8) instead of falling on.
+#[test]
+fn an_inactive_stop_entered_from_the_round_off_level_still_catches_the_body() {
+    let mut model = common::model("falling_stop");
+    model.bodies[0].position = [0.0, -1e-12];
+    model.bodies[0].velocity = [0.0, -0.1];
+    let mut sys = model.build().unwrap();
+    let mut integ = Integrator::new(&mut sys, model.settings.clone()).unwrap();
+    let mut lowest = f64::INFINITY;
+    let mut events = 0;
+    loop {
+        let stop = integ.advance_to(&mut sys, 0.05).unwrap();
+        lowest = lowest.min(integ.state().q[1]);
+        match stop {
+            Stop::Event { .. } => events += 1,
+            Stop::Reached { .. } => break,
+        }
+    }
+    let st = integ.state();
+    println!(
+        "lowest y {lowest:.3e} m, y at 0.05 s {:.6} m, {events} events, {} penetrations caught",
+        st.q[1], st.stats.penetrations
+    );
+    assert_eq!(st.stats.penetrations, 1);
+    // caught within the first step (h_init = 1 ms at 0.1 m/s: 0.1 mm), then thrown up at 0.08 m/s:
+    // free flight for 2 x 0.08 / g = 16.3 ms, so the ball is above the floor at 0.05 s
+    assert!(lowest > -2e-4, "the ball went {lowest} m below the floor");
+    assert!(st.q[1] > 0.0, "the ball is at y = {} m", st.q[1]);
+}

@@ -476,6 +476,9 @@ impl MbsProblem for Driven<'_> {
     fn release_pulling(&mut self, lambda: &[f64], topo: &mut Topology) -> Vec<usize> {
         self.sys.release_pulling(lambda, topo)
     }
+    fn is_inactive_gap(&self, i: usize, topo: &Topology) -> bool {
+        self.sys.is_inactive_gap(i, topo)
+    }
 }
 
 /// Something the mechanism did inside an advance (breaker time, s).

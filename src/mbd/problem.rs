@@ -247,6 +247,15 @@ pub trait MbsProblem {
     fn release_pulling(&mut self, _lambda: &[f64], _topo: &mut Topology) -> Vec<usize> {
         Vec::new()
     }
+    /// Whether event i's function is, in topology `topo`, the gap of an inactive unilateral
+    /// constraint, which the motion must never take below zero. The integrator then treats a negative
+    /// value as a crossing even where the event's recorded sign is not on the free side: a stop that
+    /// lets go with its gap at the round-off level and is pushed straight back in (the gap never
+    /// positive, so no falling crossing) is caught again instead of passing through. The default has
+    /// no unilateral constraints.
+    fn is_inactive_gap(&self, _i: usize, _topo: &Topology) -> bool {
+        false
+    }
 }
 
 #[cfg(test)]

@@ -984,6 +984,13 @@ impl MbsProblem for System {
         }
     }
 
+    fn is_inactive_gap(&self, i: usize, topo: &Topology) -> bool {
+        match self.events[i] {
+            EventSource::Stop(s) => !topo.active[self.stops[s].constraint],
+            _ => false,
+        }
+    }
+
     fn release_pulling(&mut self, lambda: &[f64], topo: &mut Topology) -> Vec<usize> {
         let mut out = Vec::new();
         for (i, src) in self.events.iter().enumerate() {

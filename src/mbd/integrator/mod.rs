@@ -58,6 +58,10 @@ impl Clone for Integrator {
     }
 }
 
+/// Penetration of an inactive stop, in units of `Settings::atol_q`, that counts as a missed crossing
+/// (below it the gap of a stop just let go is round-off).
+const PENETRATION_ATOL: f64 = 10.0;
+
 fn sgn(x: f64, fallback: i8) -> i8 {
     if x > 0.0 {
         1
@@ -364,9 +368,24 @@ impl Integrator {
                 for i in 0..ne {
                     let old = self.state.event_sign[i];
                     // old == 0: sign not yet known after an impact, nothing to trigger
-                    let trig = old != 0
+                    let mut trig = old != 0
                         && p.event_direction(i)
                             .triggers(old, sgn(self.ws.g_new[i], old));
+                    // an inactive stop's gap below zero by more than the coordinate tolerance,
+                    // while its sign was never recorded on the free side (released at the
+                    // round-off level and pushed straight back in): a crossing all the same, located
+                    // from the free side; before, the stop let the body pass (a 1.2 Ii trip's
+                    // armature, released from its rest stop by a spurious lift-off while the
+                    // returning trip bar pressed it on, turned 200 deg on its return spring)
+                    if !trig
+                        && old <= 0
+                        && self.ws.g_new[i] < -PENETRATION_ATOL * self.settings.atol_q
+                        && p.is_inactive_gap(i, &self.state.topology)
+                    {
+                        self.state.event_sign[i] = 1;
+                        self.state.stats.penetrations += 1;
+                        trig = true;
+                    }
                     self.ws.triggered[i] = trig;
                     any |= trig;
                 }

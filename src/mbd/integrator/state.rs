@@ -23,6 +23,10 @@ pub struct Stats {
     /// the converged step of the location was kept instead.
     #[serde(default)]
     pub event_step_fallbacks: u64,
+    /// Inactive stops found below zero although their gap never crossed it from the free side (let
+    /// go at the round-off level and pushed straight back in), handled as crossings.
+    #[serde(default)]
+    pub penetrations: u64,
     /// Largest scaled constraint residual max |Psi_i| / scale_i at an accepted step (dimensionless).
     pub max_constraint_residual: f64,
 }
