@@ -76,3 +76,71 @@ fn rounded_face_end_releases_the_block_without_a_step_size_collapse_issue_5() {
         "{rejected} rejected steps"
     );
 }
+
+/// The block of `face_behind.toml` from `position` (m) at `velocity` (m/s), run for 0.2 s: its final
+/// position and velocity, whether the contact ended blocked, and the largest face force seen at the
+/// 1 ms samples (N).
+fn meet_face(position: [f64; 2], velocity: [f64; 2]) -> ([f64; 2], [f64; 2], bool, f64) {
+    let mut model = common::model("face_behind");
+    model.bodies[0].position = position;
+    model.bodies[0].velocity = velocity;
+    let mut sys = model.build().unwrap();
+    let mut integ = Integrator::new(&mut sys, model.settings.clone()).unwrap();
+    let mut f_max: f64 = 0.0;
+    let mut blocked = false;
+    for k in 1..=200 {
+        while let Stop::Event { .. } = integ.advance_to(&mut sys, k as f64 * 1e-3).unwrap() {}
+        let st = integ.state();
+        f_max = f_max.max(sys.contact_force(0, &st.q, &st.v, &st.topology));
+        blocked |= st.topology.is_blocked(0);
+    }
+    let st = integ.state();
+    (
+        [st.q[0], st.q[1]],
+        [st.v[0], st.v[1]],
+        blocked && st.topology.is_blocked(0),
+        f_max,
+    )
+}
+
+#[test]
+fn a_point_coming_onto_a_face_from_its_end_below_the_edge_passes_behind_it() {
+    // 5 mm below the surface, deeper than the 2 mm edge: the block has met the part's end, not the
+    // face. Without this memory the face reads the 5 mm as penetration (Hertz 3.5e5 N at full
+    // weight of the ramp) and the edge ramp throws the block up: 0.625 m/s, 0.107 m above the face
+    // at 0.2 s (measured with `behind_face` returning false)
+    let (q, v, blocked, f_max) = meet_face([-0.02, -5e-3], [1.0, 0.0]);
+    println!("behind: q = {q:?}, v = {v:?}, blocked at the end {blocked}, largest force {f_max} N");
+    assert!(blocked, "the contact is not blocked behind the face");
+    assert_eq!(f_max, 0.0);
+    assert!(
+        (v[0] - 1.0).abs() < 1e-9 && v[1].abs() < 1e-9,
+        "velocity {v:?}"
+    );
+    assert!((q[1] + 5e-3).abs() < 1e-9 && q[0] > 0.1, "position {q:?}");
+}
+
+#[test]
+fn a_point_coming_onto_a_face_from_its_end_within_the_edge_is_lifted_by_the_rounded_edge() {
+    // 0.5 mm below the surface, within the 2 mm edge radius: the rounded edge catches it and pushes it
+    // out to the free side
+    let (q, v, blocked, f_max) = meet_face([-0.02, -5e-4], [1.0, 0.0]);
+    println!("edge: q = {q:?}, v = {v:?}, blocked at the end {blocked}, largest force {f_max} N");
+    assert!(!blocked);
+    assert!(
+        v[1] > 0.0 && q[1] > 0.0,
+        "the block was not lifted: q = {q:?}, v = {v:?}"
+    );
+}
+
+#[test]
+fn a_point_falling_onto_a_face_from_its_free_side_rebounds() {
+    let (q, v, blocked, f_max) = meet_face([0.05, 0.01], [0.0, -1.0]);
+    println!("front: q = {q:?}, v = {v:?}, blocked at the end {blocked}, largest force {f_max} N");
+    assert!(!blocked);
+    // restitution 0.5 of the Flores law: it leaves upwards at about half the approach speed
+    assert!(
+        v[1] > 0.3 && v[1] < 0.7 && q[1] > 0.0,
+        "q = {q:?}, v = {v:?}"
+    );
+}

@@ -1748,7 +1748,8 @@ impl Mechanism {
             EventSource::ContactGap(c) | EventSource::FaceEnd(c) | EventSource::FaceStart(c)
                 if c == self.ix.latch_face
                     && !self.st.released
-                    && contact_force(&self.sys, c, &s.q, &s.v) == 0.0 =>
+                    && (s.topology.is_blocked(c)
+                        || contact_force(&self.sys, c, &s.q, &s.v) == 0.0) =>
             {
                 self.st.released = true;
                 self.st.release_time = t;
@@ -1903,14 +1904,16 @@ impl Mechanism {
 
     /// Recomputes the kinematic outputs from the present configuration.
     fn update_kinematics(&mut self) {
-        let (q, v, a) = match self.st.mode {
+        let (q, v, a, latch_blocked) = match self.st.mode {
             Mode::Dynamic => {
                 let s = self.integ.state();
-                (s.q.clone(), s.v.clone(), s.a.clone())
+                let blocked = s.topology.is_blocked(self.ix.latch_face);
+                (s.q.clone(), s.v.clone(), s.a.clone(), blocked)
             }
             _ => {
                 let n = self.st.q_held.len();
-                (self.st.q_held.clone(), vec![0.0; n], vec![0.0; n])
+                let blocked = self.st.topo_held.is_blocked(self.ix.latch_face);
+                (self.st.q_held.clone(), vec![0.0; n], vec![0.0; n], blocked)
             }
         };
         let sys = &self.sys;
@@ -1941,7 +1944,7 @@ impl Mechanism {
             tip_deflection: tip,
             armature_gap: self.loads.p.armature_gap + dist - self.loads.dist_rest,
             bimetal_push: contact_force(sys, ix.bimetal_bar, &q, &v),
-            latched: contact_force(sys, ix.latch_face, &q, &v) > 0.0,
+            latched: !latch_blocked && contact_force(sys, ix.latch_face, &q, &v) > 0.0,
             closed: gap <= 0.0,
         };
     }

@@ -153,6 +153,15 @@ impl Contact {
         }
     }
 
+    /// Whether a point in state `cs` at a face end lies behind the face: it penetrates deeper than
+    /// the edge radius (`edge`), so that coming onto the face from that end it has met the end of the
+    /// part (not modelled by this contact), not the rounded edge. Always false for a contact without
+    /// a face: its surface has no ends to pass.
+    #[must_use]
+    pub fn behind_face(&self, cs: &ContactState) -> bool {
+        self.face.is_some() && cs.gap.value < -self.edge
+    }
+
     /// Whether the face (if any) covers tangential coordinate s.
     #[must_use]
     pub fn on_face(&self, s: f64) -> bool {

@@ -121,6 +121,9 @@ impl System {
     /// apart or off its face; Hunt-Crossley damping and the face-edge ramp included).
     #[must_use]
     pub fn contact_force(&self, c: usize, q: &[f64], v: &[f64], topo: &Topology) -> f64 {
+        if topo.is_blocked(c) {
+            return 0.0;
+        }
         let ct: &Contact = &self.contacts[c];
         ct.force_at(&self.markers, q, v, topo.impact_speed[c])
     }

@@ -18,6 +18,21 @@ pub struct Topology {
     pub active: Vec<bool>,
     /// Approach speed v- recorded when each compliant contact began, m/s (Hunt-Crossley damping).
     pub impact_speed: Vec<f64>,
+    /// Compliant contacts whose point lies behind their face: it came onto the face from one of its
+    /// ends deeper than the face's edge radius, so it met the end of the part, not the face
+    /// ([`crate::mbd::Contact::behind_face`]). A blocked contact carries no force until its point
+    /// crosses the gap level or a face end again at a shallower depth. Entries missing (a state
+    /// saved before this field existed) read as not blocked.
+    #[serde(default)]
+    pub blocked: Vec<bool>,
+}
+
+impl Topology {
+    /// Whether compliant contact `c` is blocked (its point behind the face).
+    #[must_use]
+    pub fn is_blocked(&self, c: usize) -> bool {
+        self.blocked.get(c).copied().unwrap_or(false)
+    }
 }
 
 /// Constraint quantities at one configuration, written by [`MbsProblem::constraints`] into buffers the

@@ -675,6 +675,17 @@ impl System {
     }
 }
 
+/// Set the blocked flag of contact `c` in `topo`, growing a list read from an older saved state.
+fn set_blocked(topo: &mut Topology, c: usize, on: bool) {
+    if topo.blocked.len() <= c {
+        if !on {
+            return;
+        }
+        topo.blocked.resize(c + 1, false);
+    }
+    topo.blocked[c] = on;
+}
+
 impl MbsProblem for System {
     fn n_q(&self) -> usize {
         self.nq
@@ -692,6 +703,9 @@ impl MbsProblem for System {
         Topology {
             active: self.constraints.iter().map(|c| c.active).collect(),
             impact_speed: vec![1.0; self.contacts.len()],
+            // the initial state is taken as it is: a point that starts penetrating a face (a latch
+            // settled at its static penetration) is in front of it, whatever its depth
+            blocked: vec![false; self.contacts.len()],
         }
     }
 
@@ -760,6 +774,9 @@ impl MbsProblem for System {
             fe.add_with(&self.markers, &self.body_dofs, t, &state, v, f, None);
         }
         for (c, ct) in self.contacts.iter().enumerate() {
+            if topo.is_blocked(c) {
+                continue;
+            }
             let (si, sj) = (state(ct.mi), state(ct.mj));
             ct.add_states(&self.markers, si, sj, topo.impact_speed[c], f, None);
         }
@@ -801,6 +818,9 @@ impl MbsProblem for System {
             self.add_flex_jacobians(p, q, v, n, k, c);
         }
         for (ci, ct) in self.contacts.iter().enumerate() {
+            if topo.is_blocked(ci) {
+                continue;
+            }
             let (si, sj) = (state(ct.mi), state(ct.mj));
             ct.add_states(
                 &self.markers,
@@ -926,9 +946,19 @@ impl MbsProblem for System {
                 if rate < 0.0 {
                     topo.impact_speed[c] = -rate;
                 }
+                // the point is at the surface level: in front of the face from here on
+                set_blocked(topo, c, false);
                 EventResponse::default()
             }
-            EventSource::FaceStart(_) | EventSource::FaceEnd(_) => EventResponse::default(),
+            EventSource::FaceStart(c) | EventSource::FaceEnd(c) => {
+                // at a face end, entering or leaving: deeper than the edge radius, the point has
+                // passed the end of the part and lies behind the face (a latch returning over the
+                // tip of a cradle that has moved on read 2 mm of penetration as 1e6 N of Hertz force)
+                let ct = &self.contacts[c];
+                let behind = ct.behind_face(&ct.state(&self.markers, q, v));
+                set_blocked(topo, c, behind);
+                EventResponse::default()
+            }
             EventSource::Stop(s) => {
                 let sd = &self.stops[s];
                 let k = sd.constraint;
