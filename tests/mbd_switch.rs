@@ -51,3 +51,32 @@ fn latch_release_switches_the_topology_at_the_located_time() {
     assert!(((events[1].0 - 0.1) - quarter).abs() < 1e-6 * quarter);
     assert!(integ.state().stats.max_constraint_residual < 1e-10);
 }
+
+/// Two events at one instant: a second switch on the same function as `bottom` (the bob's x falling
+/// through 0) is handled too, right after the first, at the same time. Before, the event located
+/// first won, and the second, found across at the located time as well, took its new sign unhandled
+/// (in the breaker, a latch face's end and the flank that continues it: the latch release was never
+/// reported).
+#[test]
+fn two_events_at_one_instant_are_both_handled() {
+    use flextrip::mbd::model_file::{ConditionSpec, SwitchSpec};
+    let mut model = common::model("latched_pendulum");
+    let bottom = model.switches.iter().find(|s| s.name == "bottom").unwrap();
+    let twin = SwitchSpec {
+        name: "bottom_twin".into(),
+        ..bottom.clone()
+    };
+    assert!(matches!(twin.when, ConditionSpec::Coordinate { .. }));
+    model.switches.push(twin);
+    let mut sys = model.build().unwrap();
+    let mut integ = Integrator::new(&mut sys, model.settings.clone()).unwrap();
+    let mut events = Vec::new();
+    while let Stop::Event { t, index } = integ.advance_to(&mut sys, 0.6).unwrap() {
+        events.push((t, format!("{:?}", sys.event_sources()[index])));
+    }
+    println!("events up to 0.6 s: {events:?}");
+    // release at 0.1 s, then the bottom (0.4856 s) seen by both switches
+    assert_eq!(events.len(), 3, "{events:?}");
+    assert!((events[1].0 - events[2].0).abs() < 1e-9, "{events:?}");
+    assert_ne!(events[1].1, events[2].1);
+}

@@ -477,10 +477,26 @@ impl Integrator {
         for k in 0..ne {
             let old = self.state.event_sign[k];
             let fallback = if k == i { -old } else { old };
+            let now = sgn(self.ws.g_new[k], fallback);
             self.state.event_sign[k] = match (k == i, resp.rearm, across) {
                 (true, true, _) => old,
                 (true, false, true) => -old,
-                _ => sgn(self.ws.g_new[k], fallback),
+                // handled at the start of the step: the others keep the signs recorded for that
+                // state (read again there, one that had just been handled at this instant sits at
+                // the round-off level and could read on its old side: it fired again, and two
+                // events of one corner took turns at one instant for ever)
+                (false, _, _) if at_base && !resp.topology_changed => old,
+                // another event of the step that has crossed by the located time too (within the
+                // event tolerance of it: two surfaces that meet at one corner, a latch face's end and
+                // the flank that continues it): its old sign is kept, so that the next step finds
+                // it across at its start and handles it there. Taking its new sign passed it over
+                // unhandled (the latch release was not seen when the flank's gap won the location)
+                (false, _, _)
+                    if self.ws.triggered[k] && p.event_direction(k).triggers(old, now) =>
+                {
+                    old
+                }
+                _ => now,
             };
         }
         if resp.impact.is_some() && !resp.rearm {
