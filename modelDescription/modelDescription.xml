@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FlexTrip" guid="{6a30a22e-3102-82c3-d60f-349a2447cead}" description="Trip mechanism of a 160 A moulded-case circuit breaker pole: electro-thermal-magnetic release physics, current in, forces, temperatures, voltage and trip state out" version="0.1.0" generationTool="flextrip 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FlexTrip" guid="{54015d0b-ebd4-96c0-e362-9f7befa3d7bf}" description="Trip mechanism of a 160 A moulded-case circuit breaker pole: electro-thermal-magnetic release physics, current in, forces, temperatures, voltage and trip state out" version="0.1.0" generationTool="flextrip 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FlexTrip" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="A">
@@ -383,8 +383,8 @@
     <ScalarVariable name="spring.main.stiffness" valueReference="1201" description="Rate of the main spring J-B (paper: k_main = 14.4 N/mm); replaces the model file's main_spring stiffness" causality="parameter" variability="fixed">
       <Real unit="N/m" start="14400"/>
     </ScalarVariable>
-    <ScalarVariable name="spring.main.initial_tension" valueReference="1202" description="Initial tension of the close-wound main spring (its tension at the free length); replaces the model file's main_spring preload" causality="parameter" variability="fixed">
-      <Real declaredType="Force" unit="N" min="0" max="1000" start="20"/>
+    <ScalarVariable name="spring.main.initial_tension" valueReference="1202" description="Initial tension of the main spring (its tension at the free length; 0 for the default spring, positive for a close-wound one); replaces the model file's main_spring preload" causality="parameter" variability="fixed">
+      <Real declaredType="Force" unit="N" min="0" max="1000" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="spring.main.damping" valueReference="1203" description="Damping of the main spring (paper: 1.1e-4 N s/mm)" causality="parameter" variability="fixed">
       <Real unit="N.s/m" min="0" max="100" start="0.11"/>

@@ -5,7 +5,8 @@
 //! core, the armature turns the trip bar, the trip bar the latch, the cradle tip leaves the latch face;
 //! then contact separation, full opening at the open stop, tip speed, opening angle and gap inside the
 //! DESIGN 5.1 ranges, the flexible variant not faster than the rigid one, and the arm stays open over
-//! 30 ms (no re-closing). Also measured: the unlatching force and latch travel, the trip-bar breakaway
+//! 30 ms (no re-closing) and ends on its open stop, the main spring still in tension and never shorter
+//! than its free length. Also measured: the unlatching force and latch travel, the trip-bar breakaway
 //! force at the bimetal contact point and the bimetal-tip travel from first touch to release.
 //! Print the table with `cargo test --release --test breaker_mechanism -- --nocapture`.
 
@@ -68,6 +69,10 @@ struct Trip {
     gap: f64,
     min_gap_after: f64,
     min_angle_after: f64,
+    final_angle: f64,
+    spring_min: f64,
+    spring_free: f64,
+    spring_final_tension: f64,
     reclosed: bool,
     f_unlatch: f64,
     f_unlatch_peak: f64,
@@ -80,16 +85,9 @@ struct Trip {
     residual: f64,
 }
 
-fn trip(opts: &BuildOptions) -> Trip {
-    let model = model();
-    let mut sys = model.build_with(opts).unwrap();
-    let mut out = Trip {
-        settle_residual: settle(&mut sys),
-        min_gap_after: f64::INFINITY,
-        min_angle_after: f64::INFINITY,
-        ..Default::default()
-    };
-    // the trip: 3x the return-spring preload torque as a pull at the pole, from T_TRIP
+/// The trip: 3x the armature return-spring preload torque as a pull at the pole, from T_TRIP, and
+/// ended at `until` (s) if given.
+fn add_trip_pull(sys: &mut System, until: Option<f64>) {
     let k_spring = sys.force_index("armature_spring").unwrap();
     let ForceElement::RotationalSpring { preload, .. } = sys.forces[k_spring] else {
         panic!("armature_spring is a rotational spring")
@@ -99,24 +97,54 @@ fn trip(opts: &BuildOptions) -> Trip {
     let (q0, v0) = sys.initial_state();
     let r_pole = (sys.markers[pole].eval(&q0, &v0).r - sys.markers[pivot].point).norm();
     let pull = 3.0 * preload / r_pole;
+    let (mut t, mut value) = (vec![0.0, T_TRIP, T_TRIP + 1e-5], vec![0.0, 0.0, pull]);
+    if let Some(end) = until {
+        t.extend([end, end + 1e-5]);
+        value.extend([pull, 0.0]);
+    }
     sys.add_named_force(
         "trip_pull",
         ForceElement::PointForce {
             marker: pole,
             direction: Vec2::new(0.0, -1.0),
             body_frame: false,
-            profile: Profile::Table {
-                t: vec![0.0, T_TRIP, T_TRIP + 1e-5],
-                value: vec![0.0, 0.0, pull],
-            },
+            profile: Profile::Table { t, value },
         },
     );
+}
+
+fn trip(opts: &BuildOptions) -> Trip {
+    let model = model();
+    let mut sys = model.build_with(opts).unwrap();
+    let mut out = Trip {
+        settle_residual: settle(&mut sys),
+        min_gap_after: f64::INFINITY,
+        min_angle_after: f64::INFINITY,
+        spring_min: f64::INFINITY,
+        ..Default::default()
+    };
+    add_trip_pull(&mut sys, None);
     let c_k = sys.contact_index("contact_K").unwrap();
     let c_latch = sys.contact_index("latch_face").unwrap();
     let c_bar = sys.contact_index("bar_latch").unwrap();
     // the open stop is a compliant contact (the moulded rib with its damping pad)
     let open_stop = sys.contact_index("open_stop").unwrap();
     let k_mark = sys.marker_index("arm/K").unwrap();
+    let ForceElement::Spring {
+        mi: spring_i,
+        mj: spring_j,
+        k: spring_k,
+        free_length,
+        preload: spring_preload,
+        ..
+    } = sys.forces[sys.force_index("main_spring").unwrap()]
+    else {
+        panic!("main_spring is a translational spring")
+    };
+    out.spring_free = free_length;
+    let spring_length = |sys: &System, q: &[f64], v: &[f64]| {
+        (sys.markers[spring_j].eval(q, v).r - sys.markers[spring_i].eval(q, v).r).norm()
+    };
     let bim_mark = sys.marker_index("trip_bar/bimetal").unwrap();
     let mut integ = Integrator::new(&mut sys, model.settings.clone()).unwrap();
     let st0 = integ.state().clone();
@@ -140,6 +168,7 @@ fn trip(opts: &BuildOptions) -> Trip {
             let st = integ.state();
             let th = relative_angle(&sys, &st.q, &st.v, "ground/R", "arm/hub") - th0;
             out.latch_max = out.latch_max.max(st.q[latch_dof + 2]);
+            out.spring_min = out.spring_min.min(spring_length(&sys, &st.q, &st.v));
             if t_release.is_none() {
                 out.drift = out.drift.max(if st.t < T_TRIP { th.abs() } else { 0.0 });
                 let fb = sys.contact_force(c_bar, &st.q, &st.v, &st.topology);
@@ -203,6 +232,9 @@ fn trip(opts: &BuildOptions) -> Trip {
     }
     out.f_unlatch = quasi_static_unlatching_force(&sys, &st0, out.f_latch, out.latch_travel);
     let st = integ.state();
+    out.final_angle = relative_angle(&sys, &st.q, &st.v, "ground/R", "arm/hub") - th0;
+    out.spring_final_tension =
+        spring_k * (spring_length(&sys, &st.q, &st.v) - free_length) + spring_preload;
     out.t_release = t_release.expect("latch release");
     out.sep = t_sep.expect("contact separation") - out.t_release;
     out.open = t_open.expect("full opening") - out.t_release;
@@ -405,6 +437,27 @@ fn mccb_trip_mechanism_opens_inside_the_design_ranges_flexible_and_rigid() {
         2,
     );
     row(
+        "angle at the end (30 ms after the pull), deg",
+        flex.final_angle.to_degrees(),
+        rig.final_angle.to_degrees(),
+        1.0,
+        2,
+    );
+    row(
+        "shortest main spring - its free length, mm",
+        flex.spring_min - flex.spring_free,
+        rig.spring_min - rig.spring_free,
+        1e3,
+        3,
+    );
+    row(
+        "main-spring tension at the end, N",
+        flex.spring_final_tension,
+        rig.spring_final_tension,
+        1.0,
+        2,
+    );
+    row(
         "unlatching force (quasi-static), N",
         flex.f_unlatch,
         rig.f_unlatch,
@@ -494,6 +547,27 @@ fn mccb_trip_mechanism_opens_inside_the_design_ranges_flexible_and_rigid() {
             "{name}: re-closing, min gap {}",
             r.min_gap_after
         );
+        // the main spring, an extension spring, never gets shorter than its free length (below it the
+        // engine's linear law would describe a spring that cannot exist), and in the open position it
+        // still pulls: it holds the arm on its open stop, where the arm ends after its rebound (until
+        // session 14 the spring came down 2.1 mm below its free length at the open stop, pushed the
+        // arm back and left it swinging between about 34 and 40 deg)
+        assert!(
+            r.spring_min > r.spring_free,
+            "{name}: the main spring got {} mm shorter than its free length",
+            (r.spring_free - r.spring_min) * 1e3
+        );
+        assert!(
+            r.spring_final_tension > 1.0,
+            "{name}: main-spring tension in the open position {} N",
+            r.spring_final_tension
+        );
+        assert!(
+            (r.final_angle - r.angle).abs() < 0.2f64.to_radians(),
+            "{name}: the arm ends at {} deg, not on its open stop ({} deg)",
+            r.final_angle.to_degrees(),
+            r.angle.to_degrees()
+        );
         assert!(
             (1.0..=5.0).contains(&r.f_unlatch),
             "{name}: unlatching force {}",
@@ -524,4 +598,50 @@ fn mccb_trip_mechanism_opens_inside_the_design_ranges_flexible_and_rigid() {
         flex.v_mean,
         rig.v_mean
     );
+}
+
+/// After the trip the returning latch comes to rest on the side of the cradle tip: the pull of the
+/// armature ends 5 ms after it began, armature, trip bar and latch return, and the cradle stands on its
+/// trip stop with T 2.1 mm inside the latch face's circle. The latch stops with its flank
+/// (`latch_flank`) on T, short of its rest stop, and the face contact, which T entered from its end
+/// deeper than the edge, stays blocked (carries nothing). Without the flank the latch passed through T
+/// onto its rest stop; without the face's memory of T behind it the face read the 2.1 mm as a Hertz
+/// force of about 1e6 N.
+#[test]
+fn after_the_trip_the_latch_rests_with_its_flank_on_the_cradle_tip() {
+    for opts in [BuildOptions::default(), rigid()] {
+        let model = model();
+        let mut sys = model.build_with(&opts).unwrap();
+        settle(&mut sys);
+        add_trip_pull(&mut sys, Some(6e-3));
+        let c_face = sys.contact_index("latch_face").unwrap();
+        let c_flank = sys.contact_index("latch_flank").unwrap();
+        let latch_dof = sys.body_dof(sys.body_index("latch").unwrap());
+        let mut integ = Integrator::new(&mut sys, model.settings.clone()).unwrap();
+        let latch0 = integ.state().q[latch_dof + 2];
+        while let Stop::Event { .. } = integ.advance_to(&mut sys, T_END).unwrap() {}
+        let st = integ.state();
+        let lift = (st.q[latch_dof + 2] - latch0).to_degrees();
+        let flank = sys.contact_force(c_flank, &st.q, &st.v, &st.topology);
+        let depth = -sys.contacts[c_face]
+            .state(&sys.markers, &st.q, &st.v)
+            .gap
+            .value;
+        println!(
+            "{}: latch {lift:.2} deg off its rest at {:.0} ms, flank force {flank:.3} N, T {:.3} mm \
+             inside the face's circle, face blocked {}, {} steps, {} events",
+            if opts.all_rigid { "rigid" } else { "flexible" },
+            T_END * 1e3,
+            depth * 1e3,
+            st.topology.is_blocked(c_face),
+            st.stats.steps,
+            st.stats.events
+        );
+        // the latch needs 4.6 deg of lift to release; on the flank it stays short of its rest stop
+        assert!(lift > 3.0 && lift < 6.0, "latch lift {lift} deg");
+        assert!(flank > 0.05 && flank < 1.0, "flank force {flank} N");
+        assert!(depth > 2e-3, "T {depth} m inside the face's circle");
+        assert!(st.topology.is_blocked(c_face));
+        assert_eq!(sys.contact_force(c_face, &st.q, &st.v, &st.topology), 0.0);
+    }
 }

@@ -1746,10 +1746,20 @@ impl Mechanism {
         let s = self.integ.state();
         match src {
             EventSource::ContactGap(c) | EventSource::FaceEnd(c) | EventSource::FaceStart(c)
-                if c == self.ix.latch_face
-                    && !self.st.released
-                    && (s.topology.is_blocked(c)
-                        || contact_force(&self.sys, c, &s.q, &s.v) == 0.0) =>
+                if c == self.ix.latch_face && !self.st.released && {
+                    // off the face by the side its function has crossed to, as the integrator
+                    // counts it (gap +1: apart; a face end -1: beyond it): an event handled at the
+                    // start of a step (a face end at the corner of the latch's flank, whose gap
+                    // crosses at the same instant) sees the state a round-off short of the
+                    // crossing, where the face still reads a force
+                    let crossed = s.event_sign.get(index).is_some_and(|&side| match src {
+                        EventSource::ContactGap(_) => side > 0,
+                        _ => side < 0,
+                    });
+                    crossed
+                        || s.topology.is_blocked(c)
+                        || contact_force(&self.sys, c, &s.q, &s.v) == 0.0
+                } =>
             {
                 self.st.released = true;
                 self.st.release_time = t;

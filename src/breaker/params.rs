@@ -200,7 +200,8 @@ impl Params {
 pub struct Springs {
     /// Rate of the main spring J-B, N/m (paper: k_main = 14.4 N/mm).
     pub main_stiffness: f64,
-    /// Initial tension of the close-wound main spring, N (its tension at the free length).
+    /// Initial tension of the main spring, N: its tension at the free length (default 0: the spring of
+    /// `mccb.toml` is not close-wound; a close-wound spring has a positive one).
     pub main_initial_tension: f64,
     /// Damping of the main spring, N s/m (paper: 1.1e-4 N s/mm).
     pub main_damping: f64,
@@ -217,7 +218,7 @@ impl Default for Springs {
     fn default() -> Self {
         Self {
             main_stiffness: 14400.0,
-            main_initial_tension: 20.0,
+            main_initial_tension: 0.0,
             main_damping: 0.11,
             contact_stiffness: 0.5,
             contact_preload: 0.31448,

@@ -84,8 +84,10 @@ opening is integrated.</li>
 alike, within one 10 us step, with a maximum contact speed of 0.999 x rigid; the paper's clearly slower
 flexible opening (0.87 x) is not reproduced: the beams are stiff against the loads of the
 opening.</li>
-<li>After the release the toggle collapses along a branch in which the main spring reaches its free
-length; the arm rebounds from its 40 deg open stop and ends between about 34 and 40 deg.</li></ul>
+<li>The handle stands still during a trip; the main spring is sized to stay in tension over the whole
+opening with its anchor fixed (7.7 N in the open position), and holds the arm on its 40 deg open stop
+after the rebound. The cradle stays on its trip stop, and the returning latch rests with the flank of
+its tip on the side of the cradle tip, as in a breaker that waits for the handle to reset it.</li></ul>
 <h2>Log categories</h2><ul>{cats}</ul>
 <h2>Variables</h2>
 <table><tr><th>name</th><th>vr</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>meaning</th></tr>

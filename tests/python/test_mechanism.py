@@ -101,6 +101,32 @@ def test_rigid_variant_opens_inside_the_design_ranges_too(openings, vrs):
     assert 8e-3 <= op.final_gap <= 20e-3
 
 
+OPEN_STOP_DEG = 40.0  # the open stop of fmu/resources/mccb.toml catches K at 40 deg
+
+
+@pytest.mark.parametrize("variant", ["flexible", "rigid"])
+def test_the_main_spring_holds_the_arm_on_its_open_stop(openings, vrs, variant):
+    """After its rebound the arm comes back onto its open stop and stays there: the main spring is
+    still in tension in the open position. Until session 14 the spring came down below its free length
+    there, its linear law pushed the arm back, and the arm swung between about 34 and 40 deg to the
+    end of the run (35.1 deg flexible, 36.4 deg rigid at the end of this run)."""
+    if variant == "rigid":
+        require(vrs, "flexible")
+    op = openings(variant)
+    a = [math.degrees(x) for x in op.y["contact.angle"]]
+    last = op.t >= op.t[-1] - 2e-3
+    tail = [x for x, w in zip(a, last) if w]
+    rebound = min(x for x, t in zip(a, op.t) if t >= op.trip_time + 5.5e-3)
+    rest = logged_time(op, r"at rest, open")
+    print(f"\n1.2 Ii {variant}: rebound to {rebound:.2f} deg, last 2 ms of the run "
+          f"({(op.t[-1] - op.trip_time) * 1e3:.1f} ms after the release) {min(tail):.3f}...{max(tail):.3f} deg; "
+          f"at rest logged {'at +%.3f ms' % ((rest - op.trip_time) * 1e3) if rest else 'not'}")
+    # the arm does rebound (the stop's restitution), so the test is not passed by an arm that never left
+    assert rebound < OPEN_STOP_DEG - 2.0
+    # on the stop: within 0.1 deg of it (the stop's compliance under the spring's hold is 0.02 deg)
+    assert all(abs(x - OPEN_STOP_DEG) < 0.1 for x in tail), (min(tail), max(tail))
+
+
 def test_instantaneous_trips_from_1_05_to_12_ii_run_through_flexible_and_rigid(package):
     """The open-loop trip at 1.05 .. 12 Ii (50 Hz from a current zero, 10 us steps, 10 ms past the
     release): every run gets through (no doStep discarded), the release comes sooner and the contact
@@ -159,7 +185,7 @@ def test_the_spring_parameters_act_on_the_mechanism(package):
     from flextrip_tools import scenarios
     require(package.vr, "spring.main.stiffness", "spring.contact.preload", *scenarios.NEEDS_OPENING)
     start = {v.name: float(v.start) for v in package.md.modelVariables if v.name.startswith("spring.")}
-    assert start == {"spring.main.stiffness": 14400.0, "spring.main.initial_tension": 20.0,
+    assert start == {"spring.main.stiffness": 14400.0, "spring.main.initial_tension": 0.0,
                      "spring.main.damping": 0.11, "spring.contact.stiffness": 0.5,
                      "spring.contact.preload": 0.31448}
     base = scenarios.instantaneous_opening(package, True, after_release=6e-3)
