@@ -1309,7 +1309,10 @@ impl Mechanism {
         let n = self.st.q_held.len();
         self.sys.q0.clone_from(&self.st.q_held);
         self.sys.v0 = vec![0.0; n];
-        // start from the held topology, not the model's initial one
+        // start from the held topology, not the model's initial one: its active stops and the
+        // contacts whose point lies behind their face (none while latched, the only state that
+        // wakes; carried so that a woken run never puts a face in front of a point behind it)
+        self.sys.blocked0.clone_from(&self.st.topo_held.blocked);
         for (c, a) in self
             .sys
             .constraints

@@ -149,6 +149,10 @@ pub struct System {
     pub q0: Vec<f64>,
     /// Initial velocities (m/s, rad/s).
     pub v0: Vec<f64>,
+    /// Compliant contacts blocked in the initial state ([`Topology::blocked`]; empty: none), for a
+    /// run that starts from the state another one left (the breaker's mechanism woken from a held
+    /// state), as the constraints' `active` flags are.
+    pub blocked0: Vec<bool>,
     callbacks: Vec<Box<dyn ForceCallback>>,
     pub(super) force_names: Vec<Option<String>>,
     pub(super) frame_offset: Vec<Vec2>,
@@ -197,6 +201,7 @@ impl System {
             gravity,
             q0: Vec::new(),
             v0: Vec::new(),
+            blocked0: Vec::new(),
             callbacks: Vec::new(),
             force_names: Vec::new(),
             frame_offset: Vec::new(),
@@ -704,8 +709,11 @@ impl MbsProblem for System {
             active: self.constraints.iter().map(|c| c.active).collect(),
             impact_speed: vec![1.0; self.contacts.len()],
             // the initial state is taken as it is: a point that starts penetrating a face (a latch
-            // settled at its static penetration) is in front of it, whatever its depth
-            blocked: vec![false; self.contacts.len()],
+            // settled at its static penetration) is in front of it, whatever its depth, unless
+            // `blocked0` says otherwise
+            blocked: (0..self.contacts.len())
+                .map(|c| self.blocked0.get(c).copied().unwrap_or(false))
+                .collect(),
         }
     }
 

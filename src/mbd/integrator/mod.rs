@@ -457,6 +457,7 @@ impl Integrator {
             self.accept(tau);
         }
         self.state.stats.events += 1;
+        let before = self.state.topology.clone();
         let st = &mut self.state;
         let resp = p.handle_event(i, st.t, &st.q, &st.v, &st.lambda, &mut st.topology);
         if resp.topology_changed || resp.impact.is_some() {
@@ -490,9 +491,13 @@ impl Integrator {
                 // event tolerance of it: two surfaces that meet at one corner, a latch face's end and
                 // the flank that continues it): its old sign is kept, so that the next step finds
                 // it across at its start and handles it there. Taking its new sign passed it over
-                // unhandled (the latch release was not seen when the flank's gap won the location)
+                // unhandled (the latch release was not seen when the flank's gap won the location).
+                // Not a stop that the handled event switched: its function is now another one
                 (false, _, _)
-                    if self.ws.triggered[k] && p.event_direction(k).triggers(old, now) =>
+                    if self.ws.triggered[k]
+                        && p.event_direction(k).triggers(old, now)
+                        && p.is_inactive_gap(k, &before)
+                            == p.is_inactive_gap(k, &self.state.topology) =>
                 {
                     old
                 }
