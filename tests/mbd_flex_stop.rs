@@ -3,8 +3,9 @@
 //! onto the floor line y = -0.5 m with its tip; Newton's impact law (restitution 0.5) throws it back,
 //! and the bending vibration each impact excites lifts the tip off and brings it back again and again
 //! until the beam rests on the floor. Every lift-off releases the stop of a deformed body, every return
-//! has to be caught: the tip must never go below the floor by more than the coordinate tolerance, and
-//! at the end the stop holds the beam at rest in the 30 deg position its geometry gives.
+//! has to be caught: the tip must never go below the floor by more than 10 atol_q (1e-8 m, where the
+//! integrator's check for a missed crossing begins), and at the end the stop holds the beam at rest
+//! in the 30 deg position its geometry gives.
 
 mod common;
 
@@ -44,7 +45,7 @@ fn a_flexible_beam_bouncing_on_a_rigid_stop_never_passes_through_it_and_comes_to
     // |v| over every coordinate (m/s, rad/s and the modal rates): the beam still vibrates on the stop
     let speed: f64 = st.v.iter().map(|x| x * x).sum::<f64>().sqrt();
     println!(
-        "first impact at {:.6} s, {events} events, tip at least {lowest:.3e} m above the floor; \
+        "first impact at {:.6} s, {events} events, lowest tip height over the floor {lowest:.3e} m; \
          at {t_end} s: frame angle {angle:.4} deg, |v| {speed:.3e}, stop active {}; {:?}",
         first_impact.unwrap_or(f64::NAN),
         st.topology.active[stop],
@@ -56,7 +57,7 @@ fn a_flexible_beam_bouncing_on_a_rigid_stop_never_passes_through_it_and_comes_to
         "only {events} events: the beam must bounce and vibrate on the stop"
     );
     assert!(
-        lowest > -1e-6,
+        lowest > -1e-8,
         "the tip went {:.3e} m below the floor",
         -lowest
     );
