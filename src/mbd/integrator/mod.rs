@@ -233,6 +233,13 @@ impl Integrator {
 
     /// Illinois root finding of event i on (0, h]: returns the step size that just crosses. The end of
     /// the converged step of that size is left in `ws.cross` (which holds the step of size h on entry).
+    ///
+    /// Each iterate is a step of that size from the snapshot, not a point of the step's interpolant
+    /// (DESIGN section 6 names the interpolant): on the breaker's contact gaps the cubic Hermite
+    /// interpolant crosses 2e-10 to 1.6e-8 s away from the steps' crossing, and on a resting stop's
+    /// multiplier up to 7e-7 s in a 1.3 us step, against the event tolerance of 1e-10 s. Starting the
+    /// steps at the interpolant's crossing saved 1.6 % of the iterations of the flexible trip and
+    /// cost 0.8 % on the rigid one (docs/mbd-benchmarks.md, session 16).
     fn locate<P: MbsProblem>(&mut self, p: &mut P, i: usize, h: f64, g0: f64, gh: f64) -> f64 {
         let old = self.state.event_sign[i];
         let crossed = |g: f64| sgn(g, -old) != old;
