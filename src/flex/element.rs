@@ -148,7 +148,7 @@ pub fn local_mass(sec: &Section, h: f64) -> Mat6 {
     m
 }
 
-/// Local skew mass M_S = ∫ rho A N^T S N ds with S the quarter-turn [[0,-1],[1,0]], kg (skew).
+/// Local skew mass M_S = ∫ rho A N^T S N ds with S the quarter-turn `[[0, -1], [1, 0]]`, kg (skew).
 #[must_use]
 pub fn local_skew_mass(sec: &Section, h: f64) -> Mat6 {
     let mu = sec.mass_per_length();
