@@ -78,3 +78,31 @@ fn settle_writes_the_equilibrium_back_into_the_model_text() {
         .angle;
     assert!((phi2 - phi).abs() < 1e-12);
 }
+
+/// A body under gravity with nothing to hold it (the ball of `falling_stop.toml`, its floor stop
+/// inactive at the start) has no static equilibrium: the solver says so, with the residual it
+/// reached, instead of the message of a failed projection onto the constraints that it gave before.
+#[test]
+fn a_body_with_nothing_to_hold_it_is_reported_as_having_no_static_equilibrium() {
+    let model = common::model("falling_stop");
+    let mut sys = model.build().unwrap();
+    let topo = sys.initial_topology();
+    let (mut q, _) = sys.initial_state();
+    let err = static_equilibrium(&mut sys, 0.0, &mut q, &topo, 1e-10, 50).unwrap_err();
+    let msg = err.to_string();
+    println!("{msg}");
+    match err {
+        flextrip::mbd::MbdError::NoEquilibrium {
+            residual,
+            constraint_residual,
+            ..
+        } => {
+            // the weight (9.81 N) stands unbalanced: the residual relative to it is 1
+            assert!((residual - 1.0).abs() < 1e-12, "residual {residual}");
+            assert!(constraint_residual <= 1e-12);
+        }
+        other => panic!("expected NoEquilibrium, got {other:?}"),
+    }
+    assert!(msg.contains("no static equilibrium found"), "{msg}");
+    assert!(!msg.contains("projected"), "{msg}");
+}

@@ -195,8 +195,8 @@ fn residuals(e: &Eval) -> (f64, f64) {
 ///
 /// # Errors
 /// [`MbdError::Singular`] when the tangent is singular even with the mass shift (redundant
-/// constraints), [`MbdError::Inconsistent`] when `max_iter` iterations do not converge (the residual
-/// reached is reported).
+/// constraints), [`MbdError::NoEquilibrium`] when `max_iter` iterations do not converge or no damped
+/// step reduces the residual (the residuals reached are reported).
 pub fn static_equilibrium<P: MbsProblem>(
     p: &mut P,
     t: f64,
@@ -233,10 +233,12 @@ pub fn static_equilibrium<P: MbsProblem>(
             });
         }
         if it == max_iter {
-            return Err(MbdError::Inconsistent {
+            return Err(MbdError::NoEquilibrium {
                 t,
-                residual: res.max(cres),
+                residual: res,
+                constraint_residual: cres,
                 iterations: it,
+                stalled: false,
             });
         }
         it += 1;
@@ -289,10 +291,12 @@ pub fn static_equilibrium<P: MbsProblem>(
             mu = (mu * 4.0).max(mu0.max(1e-300));
         }
         if !accepted {
-            return Err(MbdError::Inconsistent {
+            return Err(MbdError::NoEquilibrium {
                 t,
-                residual: res.max(cres),
+                residual: res,
+                constraint_residual: cres,
                 iterations: it,
+                stalled: true,
             });
         }
         q.copy_from_slice(&q_try);

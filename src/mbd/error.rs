@@ -29,6 +29,20 @@ pub enum MbdError {
         /// Newton iterations spent.
         iterations: usize,
     },
+    /// No static equilibrium was found ([`crate::mbd::static_equilibrium`]).
+    NoEquilibrium {
+        /// Time, s.
+        t: f64,
+        /// Largest force residual reached, relative to max(1, largest applied force).
+        residual: f64,
+        /// Scaled constraint residual reached.
+        constraint_residual: f64,
+        /// Newton iterations spent.
+        iterations: usize,
+        /// The iteration stopped because no damped Newton step reduced the residual (otherwise it
+        /// ran out of iterations).
+        stalled: bool,
+    },
     /// A saddle-point or Newton matrix was singular (redundant or conflicting constraints).
     Singular {
         /// Time, s.
@@ -64,6 +78,23 @@ impl fmt::Display for MbdError {
             } => write!(
                 f,
                 "t = {t} s: positions could not be projected onto the constraints (scaled residual {residual:e} after {iterations} iterations)"
+            ),
+            MbdError::NoEquilibrium {
+                t,
+                residual,
+                constraint_residual,
+                iterations,
+                stalled,
+            } => write!(
+                f,
+                "t = {t} s: no static equilibrium found (Newton iterations: {iterations}, force \
+                 residual {residual:.3e} of the largest applied force, scaled constraint residual \
+                 {constraint_residual:.3e}): {}",
+                if *stalled {
+                    "no damped Newton step reduced the residual further"
+                } else {
+                    "the iteration limit was reached"
+                }
             ),
             MbdError::Singular { t, column } => {
                 write!(
