@@ -5,7 +5,7 @@
 
 mod common;
 
-use flextrip::mbd::{MbsProblem, settle_text, static_equilibrium};
+use flextrip::mbd::{MbsProblem, System, Topology, settle_text, static_equilibrium};
 
 const K: f64 = 0.1;
 const T0: f64 = 0.05;
@@ -23,12 +23,17 @@ fn analytic_phi() -> f64 {
     0.5 * (a + b)
 }
 
+/// The test model `name` built, with its initial topology and positions.
+fn start(name: &str) -> (System, Topology, Vec<f64>) {
+    let sys = common::model(name).build().unwrap();
+    let topo = sys.initial_topology();
+    let (q, _) = sys.initial_state();
+    (sys, topo, q)
+}
+
 #[test]
 fn lever_on_a_spring_and_a_compliant_contact_settles_at_the_analytic_angle() {
-    let model = common::model("lever_contact");
-    let mut sys = model.build().unwrap();
-    let topo = sys.initial_topology();
-    let (mut q, _) = sys.initial_state();
+    let (mut sys, topo, mut q) = start("lever_contact");
     let rep = static_equilibrium(&mut sys, 0.0, &mut q, &topo, 1e-10, 100).unwrap();
     let lever = sys.body_index("lever").unwrap();
     let phi = q[sys.body_dof(lever) + 2];
@@ -84,10 +89,7 @@ fn settle_writes_the_equilibrium_back_into_the_model_text() {
 /// reached, instead of the message of a failed projection onto the constraints that it gave before.
 #[test]
 fn a_body_with_nothing_to_hold_it_is_reported_as_having_no_static_equilibrium() {
-    let model = common::model("falling_stop");
-    let mut sys = model.build().unwrap();
-    let topo = sys.initial_topology();
-    let (mut q, _) = sys.initial_state();
+    let (mut sys, topo, mut q) = start("falling_stop");
     let err = static_equilibrium(&mut sys, 0.0, &mut q, &topo, 1e-10, 50).unwrap_err();
     let msg = err.to_string();
     println!("{msg}");
