@@ -108,3 +108,37 @@ fn a_body_with_nothing_to_hold_it_is_reported_as_having_no_static_equilibrium() 
     assert!(msg.contains("no static equilibrium found"), "{msg}");
     assert!(!msg.contains("projected"), "{msg}");
 }
+
+/// The breaker's mechanism (`fmu/resources/mccb.toml`) with both toggle links five times softer
+/// (E 42 GPa) and their modal start coordinates zeroed, settled from there (what `flextrip settle`
+/// does for an edited file): the full Newton step overshoots at first, and with a shifted step in its
+/// place the iteration converged only linearly (15 iterations); halving the Newton step instead keeps
+/// it quadratic (8 iterations measured).
+#[test]
+fn the_mechanism_with_softer_links_settles_in_a_few_newton_iterations() {
+    let mut model = flextrip::mbd::model_file::ModelFile::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/fmu/resources/mccb.toml"
+    ))
+    .unwrap();
+    let mut softened = 0;
+    for b in &mut model.flex_bodies {
+        if b.spec.name.ends_with("_link") {
+            for s in &mut b.spec.sections {
+                s.youngs_modulus *= 0.2;
+            }
+            b.modal.iter_mut().for_each(|x| *x = 0.0);
+            softened += 1;
+        }
+    }
+    assert_eq!(softened, 2);
+    let mut sys = model.build().unwrap();
+    let topo = sys.initial_topology();
+    let (mut q, _) = sys.initial_state();
+    let rep = static_equilibrium(&mut sys, 0.0, &mut q, &topo, 1e-12, 200).unwrap();
+    println!(
+        "settled in {} iterations, force residual {:.2e}, constraint residual {:.2e}",
+        rep.iterations, rep.residual, rep.constraint_residual
+    );
+    assert!(rep.iterations <= 10, "{} iterations", rep.iterations);
+}

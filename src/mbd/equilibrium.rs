@@ -180,6 +180,10 @@ fn project<P: MbsProblem>(
     }
 }
 
+/// How many times a rejected Newton step of the static equilibrium is halved before the mass shift
+/// is tried.
+const BACKTRACK: i32 = 6;
+
 /// Largest |R_i| relative to max(1, max |Q_i|) and the scaled constraint residual.
 fn residuals(e: &Eval) -> (f64, f64) {
     let scale = e.f.iter().fold(1.0_f64, |m, x| m.max(x.abs()));
@@ -278,13 +282,25 @@ pub fn static_equilibrium<P: MbsProblem>(
             let ok = lu.factor(&mut a.clone()).is_ok();
             if ok {
                 lu.solve(&mut b, &mut tmp);
-                for i in 0..n {
-                    q_try[i] = q[i] + b[i];
+                // the full step; the Newton step (no shift) also halved up to BACKTRACK times before
+                // the shift takes over: a shifted step converges only linearly (the breaker's
+                // mechanism with both links five times softer, from zero modal coordinates: 15
+                // iterations, most of them shifted, against 8 with the halving; tests/mbd_equilibrium.rs)
+                let tries = if mu == 0.0 { 1 + BACKTRACK } else { 1 };
+                for k in 0..tries {
+                    let alpha = 0.5_f64.powi(k);
+                    for i in 0..n {
+                        q_try[i] = q[i] + alpha * b[i];
+                    }
+                    project(p, t, &mut q_try, topo, &rows, &mut trial.ce);
+                    if evaluate(p, t, &q_try, topo, &rows, &mut trial).is_ok()
+                        && trial.merit < e.merit
+                    {
+                        accepted = true;
+                        break;
+                    }
                 }
-                project(p, t, &mut q_try, topo, &rows, &mut trial.ce);
-                if evaluate(p, t, &q_try, topo, &rows, &mut trial).is_ok() && trial.merit < e.merit
-                {
-                    accepted = true;
+                if accepted {
                     break;
                 }
             }
