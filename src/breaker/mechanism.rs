@@ -129,6 +129,9 @@ pub enum MechanismError {
     Engine(MbdError),
     /// The conductor path is invalid.
     Lorentz(LorentzError),
+    /// The mechanism has no static equilibrium on its stops (the springs and loads push it off a
+    /// stop it should rest on): the parameters, not the model file.
+    NotHeld(String),
 }
 
 impl std::fmt::Display for MechanismError {
@@ -137,6 +140,7 @@ impl std::fmt::Display for MechanismError {
             Self::Model(m) => write!(f, "mechanism model: {m}"),
             Self::Engine(e) => write!(f, "mechanism: {e}"),
             Self::Lorentz(e) => write!(f, "conductor path: {e}"),
+            Self::NotHeld(m) => write!(f, "mechanism not in static equilibrium on its stops: {m}"),
         }
     }
 }
@@ -938,6 +942,11 @@ impl Mechanism {
     /// Static equilibrium of the held configuration under `drive` at breaker time `t`, with the rigid
     /// stops as an active set: a resting stop that would pull is released, a free stop that would be
     /// penetrated becomes resting, and the equilibrium is solved again.
+    ///
+    /// # Errors
+    /// [`MechanismError::NotHeld`] when a resting stop would have to pull and, released, the
+    /// mechanism finds no equilibrium off it (none at all, or only one inside the stop, so that the
+    /// active set switches the stop back and forth); the error of the engine otherwise.
     fn settle(&mut self, t: f64, drive: &Drive) -> Result<(), MechanismError> {
         let mut topo = self.st.topo_held.clone();
         let mut q = self.st.q_held.clone();
@@ -953,15 +962,32 @@ impl Mechanism {
         let n = q.len();
         let zero = vec![0.0; n];
         let mut g = vec![0.0; p.n_events()];
+        // the first pull of each stop released here (constraint, N), and the deepest penetration
+        // of a stop after its release (constraint, m): the reason when no consistent set is found
+        let mut pulls: Vec<(usize, f64)> = Vec::new();
+        let mut back_in: Option<(usize, f64)> = None;
         for _ in 0..8 {
-            let rep = crate::mbd::static_equilibrium(
+            let rep = match crate::mbd::static_equilibrium(
                 &mut p,
                 0.0,
                 &mut q,
                 &topo,
                 STATIC_TOL,
                 STATIC_ITER,
-            )?;
+            ) {
+                Ok(rep) => rep,
+                Err(e) => {
+                    return Err(match pulls.first() {
+                        Some(&(c, pull)) => MechanismError::NotHeld(format!(
+                            "the rigid stop `{}` would have to pull with {pull:.3} N to hold the \
+                             mechanism, and released from it no static equilibrium was found \
+                             off it ({e})",
+                            p.sys.constraints[c].name
+                        )),
+                        None => e.into(),
+                    });
+                }
+            };
             p.events(0.0, &q, &zero, &rep.lambda, &topo, &mut g);
             let mut changed = false;
             for (k, src) in p.sys.event_sources().iter().enumerate() {
@@ -969,6 +995,15 @@ impl Mechanism {
                     let row = p.sys.stops[s].constraint;
                     // resting: g is the normal force; free: g is the gap
                     if g[k] < -1e-12 {
+                        if topo.active[row] {
+                            if pulls.iter().all(|&(c, _)| c != row) {
+                                pulls.push((row, -g[k]));
+                            }
+                        } else if pulls.iter().any(|&(c, _)| c == row)
+                            && back_in.is_none_or(|(_, d)| -g[k] > d)
+                        {
+                            back_in = Some((row, -g[k]));
+                        }
                         topo.active[row] = !topo.active[row];
                         changed = true;
                     }
@@ -980,9 +1015,26 @@ impl Mechanism {
                 return Ok(());
             }
         }
-        Err(MechanismError::Model(
-            "the rigid stops of the static equilibrium do not settle into a consistent set".into(),
-        ))
+        Err(match back_in {
+            Some((c, depth)) => {
+                let pull = pulls
+                    .iter()
+                    .find(|&&(r, _)| r == c)
+                    .map_or(0.0, |&(_, f)| f);
+                MechanismError::NotHeld(format!(
+                    "the rigid stop `{}` would have to pull with {pull:.3} N to hold the mechanism, \
+                     and released from it the equilibrium found lies {:.3} um inside the stop: \
+                     the springs and loads push the mechanism off this stop, and no equilibrium \
+                     off it was found",
+                    p.sys.constraints[c].name,
+                    depth * 1e6
+                ))
+            }
+            None => MechanismError::Model(
+                "the rigid stops of the static equilibrium do not settle into a consistent set"
+                    .into(),
+            ),
+        })
     }
 
     /// Sets the preload of the armature return spring so that its torque at rest balances an armature

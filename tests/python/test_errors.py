@@ -98,6 +98,36 @@ def test_a_bimetal_bent_beyond_its_model_is_refused_at_initialization_and_reset_
     f.doStep(0.0, 1.0)
 
 
+@pytest.mark.parametrize("flexible, words", [
+    # rigid: released, the shaft's equilibrium lies 12.9 um inside the stop, so the active set switched
+    # the stop back and forth until it gave up ("do not settle into a consistent set" before)
+    (False, ["inside the stop", "no equilibrium off it"]),
+    # flexible: released, the static solve finds nothing ("no static equilibrium found" alone before)
+    (True, ["no static equilibrium was found off it"]),
+])
+def test_a_main_spring_too_weak_to_hold_the_toggle_is_refused_with_the_stops_pull(make_slave, vrs, flexible,
+                                                                                 words):
+    # 5000 N/m instead of 14400 (found by a DOE sweep of spring.main.stiffness): the closed spring pulls
+    # 21.4 N instead of 61.5 N, and the default closed stop carries 28.4 N, so a stop force that follows
+    # the spring force one to one would turn into a pull of 11.7 N; the FMU reports 13.0 N flexible and
+    # 13.3 N rigid. The model file with this spring, run in time from the default closed state
+    # (`flextrip simulate`), opens fully by itself: the arm is at 40.0 deg 25 ms later (the default file
+    # stays closed)
+    s = make_slave()
+    f = s.fmu
+    f.setupExperiment(startTime=0.0)
+    f.setReal([vrs["spring.main.stiffness"]], [5000.0])
+    f.setBoolean([vrs["flexible"]], [flexible])
+    f.enterInitializationMode()
+    text = expect_error(s, f.exitInitializationMode, "not in static equilibrium on its stops", "`shaft_closed`",
+                        "would have to pull with", *words)
+    pull = float(text.split("would have to pull with ")[1].split(" N")[0])
+    assert 10.0 < pull < 15.0, text
+    f.reset()
+    f = initialized(s, vrs)
+    f.doStep(0.0, 1.0)
+
+
 def test_step_past_stop_time_and_wrong_communication_point(make_slave, vrs):
     s = make_slave()
     f = initialized(s, vrs, stop=1.0)
