@@ -89,8 +89,12 @@ class Opening:
 
     @property
     def max_speed(self) -> float:
-        """Largest |contact.velocity| from latch release to the end of the run, m/s."""
-        return float(np.max(np.abs(self.y["contact.velocity"][self.after_release()])))
+        """Largest |contact.velocity| from latch release to the end of the run, m/s; NaN before a release
+        (like the other instants: a run without one has no points after it)."""
+        w = self.after_release()
+        if not w.any():
+            return math.nan
+        return float(np.max(np.abs(self.y["contact.velocity"][w])))
 
     @property
     def reached_open(self) -> float:

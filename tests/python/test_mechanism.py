@@ -207,3 +207,13 @@ def test_the_spring_parameters_act_on_the_mechanism(package):
     # F_K r_K carries the preload change: 0.2 x 0.31448 N m over r_K = 18 mm is 3.49 N more
     assert fk[0] == pytest.approx(19.0, abs=0.01)
     assert fk[1] - fk[0] == pytest.approx(0.2 * 0.31448 / 0.018, rel=0.02)
+
+
+def test_an_opening_without_a_release_has_no_instants(package):
+    # 0.8 Ii for 20 ms: the latch holds, so every instant after the release is NaN (the maximum contact
+    # speed raised numpy's "zero-size array" ValueError before: found by a parameter sweep whose
+    # magnet did not trip)
+    from flextrip_tools import scenarios
+    op = scenarios.instantaneous_opening(package, multiple=0.8, t_max=0.02)
+    assert math.isnan(op.trip_time)
+    assert math.isnan(op.max_speed) and math.isnan(op.reached_open) and math.isnan(op.separation)
