@@ -483,6 +483,9 @@ impl MbsProblem for Driven<'_> {
     fn is_inactive_gap(&self, i: usize, topo: &Topology) -> bool {
         self.sys.is_inactive_gap(i, topo)
     }
+    fn coordinate_owners(&self) -> Vec<(String, std::ops::Range<usize>)> {
+        self.sys.coordinate_owners()
+    }
 }
 
 /// Something the mechanism did inside an advance (breaker time, s).

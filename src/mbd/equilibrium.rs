@@ -7,17 +7,21 @@
 //!
 //! with the tangent [[K + H + mu M, Psi_q^T], [Psi_q, 0]] (K = -dQ/dq of
 //! [`MbsProblem::force_jacobians`], H = d(Psi_q^T lambda)/dq the constraint Hessian). Compliant
-//! contacts are stiff and one-sided (a full Newton step can jump a Hertz contact from deep penetration
-//! to apart, where its stiffness vanishes), so the step is globalized: every trial point is projected
-//! back onto the constraints (Gauss-Newton, minimum norm), the multipliers are the least-squares ones
-//! lambda = (J M^-1 J^T)^-1 J M^-1 Q, and a trial is accepted when the merit R^T M^-1 R (the mass
-//! matrix makes translations, rotations and modal coordinates commensurable) decreases; otherwise the
-//! Levenberg-Marquardt shift mu M (mu in 1/s^2) is raised and the step retried, and lowered again after
-//! a success (mu = 0: plain Newton, quadratic convergence near the solution).
+//! contacts are stiff and one-sided (a full Newton step can jump a Hertz contact from deep
+//! penetration to apart, where its stiffness vanishes), so the step is globalized: every trial
+//! point is projected back onto the constraints (Gauss-Newton, minimum norm in the mass metric),
+//! the multipliers are the least-squares ones lambda = (J M^-1 J^T)^-1 J M^-1 Q, and a trial is
+//! accepted when the merit R^T M^-1 R (the mass matrix makes translations, rotations and modal
+//! coordinates commensurable) decreases; otherwise the Levenberg-Marquardt shift mu M (mu in 1/s^2)
+//! is raised and the step retried, and lowered again after a success (mu = 0: plain Newton,
+//! quadratic convergence near the solution). When no equilibrium is found, the error carries the
+//! softest mode of the static stiffness at the configuration reached ([`SoftestMode`]): a negative
+//! eigenvalue there marks a load past a limit point (buckling, snap-through).
 
-use super::error::MbdError;
+use super::error::{MbdError, SoftestMode};
 use super::lu::Lu;
 use super::problem::{ConstraintEval, MbsProblem, Topology};
+use nalgebra::DMatrix;
 
 /// Result of [`static_equilibrium`].
 #[derive(Clone, Debug, PartialEq)]
@@ -133,8 +137,15 @@ fn evaluate<P: MbsProblem>(
     Ok(())
 }
 
-/// Gauss-Newton projection of q onto the active constraints, dq = -J^T (J J^T)^-1 Psi (a few
-/// iterations; the rows are those of `rows`).
+/// Projection of q onto the active constraints in the metric of the mass matrix,
+/// dq = -M^-1 J^T (J M^-1 J^T)^-1 Psi (a few iterations with M at the starting q; the rows are those
+/// of `rows`). The metric matters for flexible bodies: a mass-normalized modal coordinate moves its
+/// nodes by meters per unit, so the plain minimum-norm correction (M = I) put a rotation's
+/// second-order constraint violation into the bodies' elastic coordinates, that is into strain. A
+/// von Mises truss of two flexible bars (tests/models/von_mises_truss.toml) at 0.98 of its limit load
+/// did not settle in 200 iterations that way: every full Newton step, projected, raised the merit by
+/// four orders of magnitude. In the mass metric the violation goes into the rigid motion of the light
+/// bodies.
 fn project<P: MbsProblem>(
     p: &P,
     t: f64,
@@ -149,20 +160,32 @@ fn project<P: MbsProblem>(
         return;
     }
     let v = vec![0.0; n];
+    let mut mass = vec![0.0; n * n];
+    p.mass(q, &mut mass);
+    let mut mlu = Lu::new(n);
+    if mlu.factor(&mut mass).is_err() {
+        return;
+    }
     let mut a = vec![0.0; m * m];
     let (mut b, mut tmp) = (vec![0.0; m], vec![0.0; m]);
+    let mut y = vec![0.0; m * n];
+    let mut tmp_n = vec![0.0; n];
     let mut lu = Lu::new(m);
     for _ in 0..4 {
         p.constraints(t, q, &v, None, topo, ce);
         if ce.scaled_residual() <= 1e-14 {
             return;
         }
+        // Y = M^-1 J^T column by column
+        for (k, &row) in rows.iter().enumerate() {
+            let col = &mut y[k * n..(k + 1) * n];
+            col.copy_from_slice(&ce.jac[row * n..(row + 1) * n]);
+            mlu.solve(col, &mut tmp_n);
+        }
         for (i, &ri) in rows.iter().enumerate() {
             b[i] = ce.phi[ri];
-            for (j, &rj) in rows.iter().enumerate() {
-                a[i * m + j] = (0..n)
-                    .map(|c| ce.jac[ri * n + c] * ce.jac[rj * n + c])
-                    .sum();
+            for j in 0..m {
+                a[i * m + j] = dot(&ce.jac[ri * n..(ri + 1) * n], &y[j * n..(j + 1) * n]);
             }
         }
         if lu.factor(&mut a.clone()).is_err() {
@@ -170,14 +193,89 @@ fn project<P: MbsProblem>(
         }
         lu.solve(&mut b, &mut tmp);
         for (c, qc) in q.iter_mut().enumerate() {
-            let d: f64 = rows
-                .iter()
-                .zip(&b)
-                .map(|(&r, y)| ce.jac[r * n + c] * y)
-                .sum();
+            let d: f64 = (0..m).map(|k| y[k * n + c] * b[k]).sum();
             *qc -= d;
         }
     }
+}
+
+/// Rank threshold of the active constraint Jacobian (rows scaled to unit length): directions whose
+/// eigenvalue of J^T J is below this fraction of the largest one are its null space. On the breaker's
+/// mechanism the null-space eigenvalues are round-off (below 4e-16 of the largest) and the smallest
+/// other one is 2.5e-5 of it.
+const NULL_SPACE_TOL: f64 = 1e-10;
+
+/// The softest mode ([`SoftestMode`]) of the static stiffness at `q` with the multipliers and mass
+/// matrix of `e` (evaluated at `q`): the constrained generalized eigenproblem
+/// Z^T S Z y = omega^2 Z^T M Z y with S the symmetric part of K + H and Z a basis of the null space of
+/// the active rows. `None` when there is no free direction or the reduced mass is not positive
+/// definite. Dense (O(n^3)): only for messages, on the failure path.
+fn softest_mode<P: MbsProblem>(
+    p: &mut P,
+    t: f64,
+    q: &[f64],
+    topo: &Topology,
+    rows: &[usize],
+    e: &Eval,
+) -> Option<SoftestMode> {
+    let n = q.len();
+    let v0 = vec![0.0; n];
+    let (mut km, mut cm) = (vec![0.0; n * n], vec![0.0; n * n]);
+    p.force_jacobians(t, q, &v0, topo, &mut km, &mut cm);
+    let s = DMatrix::from_fn(n, n, |i, j| {
+        let a = km[i * n + j] + e.ce.hess_lambda[i * n + j];
+        let b = km[j * n + i] + e.ce.hess_lambda[j * n + i];
+        0.5 * (a + b)
+    });
+    let mass = DMatrix::from_fn(n, n, |i, j| 0.5 * (e.m[i * n + j] + e.m[j * n + i]));
+    let z = if rows.is_empty() {
+        DMatrix::identity(n, n)
+    } else {
+        let jac = DMatrix::from_fn(rows.len(), n, |r, c| {
+            let row = &e.ce.jac[rows[r] * n..(rows[r] + 1) * n];
+            let norm = row
+                .iter()
+                .map(|x| x * x)
+                .sum::<f64>()
+                .sqrt()
+                .max(f64::MIN_POSITIVE);
+            row[c] / norm
+        });
+        let eig = (jac.transpose() * &jac).symmetric_eigen();
+        let top = eig.eigenvalues.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        let free: Vec<usize> = (0..n)
+            .filter(|&k| eig.eigenvalues[k].abs() <= NULL_SPACE_TOL * top)
+            .collect();
+        DMatrix::from_fn(n, free.len(), |i, k| eig.eigenvectors[(i, free[k])])
+    };
+    if z.ncols() == 0 {
+        return None;
+    }
+    let l = (z.transpose() * &mass * &z).cholesky()?.l();
+    let l_inv = l.try_inverse()?;
+    let reduced = &l_inv * (z.transpose() * &s * &z) * l_inv.transpose();
+    let eig = reduced.symmetric_eigen();
+    let k = (0..eig.eigenvalues.len())
+        .min_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]))?;
+    let x = &z * (l_inv.transpose() * eig.eigenvectors.column(k));
+    let energy = |r: std::ops::Range<usize>| -> f64 {
+        r.clone()
+            .map(|i| r.clone().map(|j| x[i] * mass[(i, j)] * x[j]).sum::<f64>())
+            .sum()
+    };
+    let owners = p.coordinate_owners();
+    let total: f64 = owners.iter().map(|(_, r)| energy(r.clone())).sum();
+    let mut parts: Vec<(String, f64)> = owners
+        .into_iter()
+        .map(|(name, r)| (name, energy(r) / total))
+        .filter(|(_, share)| *share >= 0.05)
+        .collect();
+    parts.sort_by(|a, b| b.1.total_cmp(&a.1));
+    Some(SoftestMode {
+        omega2: eig.eigenvalues[k],
+        scale: eig.eigenvalues.iter().fold(0.0_f64, |m, x| m.max(x.abs())),
+        parts,
+    })
 }
 
 /// How many times a rejected Newton step of the static equilibrium is halved before the mass shift
@@ -243,6 +341,7 @@ pub fn static_equilibrium<P: MbsProblem>(
                 constraint_residual: cres,
                 iterations: it,
                 stalled: false,
+                softest: softest_mode(p, t, q, topo, &rows, &e),
             });
         }
         it += 1;
@@ -285,7 +384,8 @@ pub fn static_equilibrium<P: MbsProblem>(
                 // the full step; the Newton step (no shift) also halved up to BACKTRACK times before
                 // the shift takes over: a shifted step converges only linearly (the breaker's
                 // mechanism with both links five times softer, from zero modal coordinates: 15
-                // iterations, most of them shifted, against 8 with the halving; tests/mbd_equilibrium.rs)
+                // iterations, most of them shifted, against 8 with the halving, and 5 since
+                // `project` uses the mass metric; tests/mbd_equilibrium.rs)
                 let tries = if mu == 0.0 { 1 + BACKTRACK } else { 1 };
                 for k in 0..tries {
                     let alpha = 0.5_f64.powi(k);
@@ -313,6 +413,7 @@ pub fn static_equilibrium<P: MbsProblem>(
                 constraint_residual: cres,
                 iterations: it,
                 stalled: true,
+                softest: softest_mode(p, t, q, topo, &rows, &e),
             });
         }
         q.copy_from_slice(&q_try);

@@ -58,7 +58,7 @@ mod system;
 pub use body::{FlexNode, Marker, MarkerState, RigidBody};
 pub use contact::{Contact, ContactState, DampingModel, StopData, Surface};
 pub use equilibrium::{EquilibriumReport, static_equilibrium};
-pub use error::MbdError;
+pub use error::{MbdError, SoftestMode};
 pub use force::{CloneCallback, ForceCallback, ForceElement};
 pub use integrator::{
     Coefficients, Integrator, JacobianStrategy, NewtonMatrix, Settings, State, Stats, Stop,

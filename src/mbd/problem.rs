@@ -271,6 +271,11 @@ pub trait MbsProblem {
     fn is_inactive_gap(&self, _i: usize, _topo: &Topology) -> bool {
         false
     }
+    /// The named parts that own the coordinates (a body and the range of its coordinates), for
+    /// messages that say where something happens; the default names none.
+    fn coordinate_owners(&self) -> Vec<(String, Range<usize>)> {
+        Vec::new()
+    }
 }
 
 #[cfg(test)]

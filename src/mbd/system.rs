@@ -1029,6 +1029,15 @@ impl MbsProblem for System {
         }
     }
 
+    fn coordinate_owners(&self) -> Vec<(String, std::ops::Range<usize>)> {
+        let ends = self.body_dofs.iter().skip(1).copied().chain([self.nq]);
+        self.bodies
+            .iter()
+            .zip(self.body_dofs.iter().zip(ends))
+            .map(|(b, (&lo, hi))| (b.name.clone(), lo..hi))
+            .collect()
+    }
+
     fn release_pulling(&mut self, lambda: &[f64], topo: &mut Topology) -> Vec<usize> {
         let mut out = Vec::new();
         for (i, src) in self.events.iter().enumerate() {
