@@ -128,6 +128,35 @@ def test_a_main_spring_too_weak_to_hold_the_toggle_is_refused_with_the_stops_pul
     f.doStep(0.0, 1.0)
 
 
+def test_a_main_spring_that_snaps_the_flexible_toggle_through_is_refused_with_the_links_mode(make_slave, vrs):
+    # 100000 N/m instead of 14400 (found by a parameter sweep): the closed spring's 427 N compress the
+    # flexible links so far that the toggle (a shallow von Mises truss) is past its limit point, about
+    # 97600 N/m (97500 settles, 98000 does not: `flextrip settle` of the model file). The static solver
+    # stalls where the static stiffness has a negative eigenvalue in the knee mode, shared by both links,
+    # and says so ("no static equilibrium found" and the residuals alone before). The rigid links cannot
+    # shorten: the rigid mechanism settles with the same spring (and trips at 1.2 Ii 4.068 ms into scenario
+    # (b), `scripts/doe_sweep.py`)
+    s = make_slave()
+    f = s.fmu
+    f.setupExperiment(startTime=0.0)
+    f.setReal([vrs["spring.main.stiffness"]], [100000.0])
+    f.enterInitializationMode()
+    text = expect_error(s, f.exitInitializationMode, "no static equilibrium found", "negative eigenvalue",
+                        "`upper_link`", "`lower_link`", "snaps through")
+    omega2 = float(text.split("omega^2 = ")[1].split(" 1/s^2")[0])
+    assert omega2 < 0.0, text
+    f.reset()
+    f.setupExperiment(startTime=0.0)
+    f.setReal([vrs["spring.main.stiffness"]], [100000.0])
+    f.setBoolean([vrs["flexible"]], [False])
+    f.enterInitializationMode()
+    f.exitInitializationMode()
+    f.doStep(0.0, 1e-3)
+    f.reset()
+    f = initialized(s, vrs)
+    f.doStep(0.0, 1.0)
+
+
 def test_step_past_stop_time_and_wrong_communication_point(make_slave, vrs):
     s = make_slave()
     f = initialized(s, vrs, stop=1.0)
