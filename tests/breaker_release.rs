@@ -150,3 +150,37 @@ fn thermal_calibration_values_match_the_mechanism() {
     assert!((push - p.latch_release_force).abs() < 0.05 * p.latch_release_force);
     assert!((travel - p.latch_release_travel).abs() < 0.05 * p.latch_release_travel);
 }
+
+/// The operation check of the instantaneous release (`Breaker::instantaneous_release_check`, run by
+/// fmi2ExitInitializationMode): with the default magnet the latch releases in the first current loop
+/// of 1.2 Ii (4.07 ms after the current zero, as scenario (b) through fmpy); without iron
+/// (`magnet.mu_r` = 1, found by a parameter sweep) the calibrated preload is 0.18 N and the armature
+/// does not get through the trip bar and the latch in the check's 20 ms. The check leaves the breaker
+/// as it was.
+#[test]
+fn the_instantaneous_release_check_finds_a_magnet_without_iron() {
+    for flexible in [true, false] {
+        let p = Params {
+            flexible,
+            ..Params::default()
+        };
+        let b = Breaker::new(p.clone(), &model()).unwrap();
+        let before = format!("{:?}", b.state);
+        let t = b
+            .instantaneous_release_check()
+            .unwrap()
+            .expect("the default magnet releases the latch at 1.2 Ii");
+        println!(
+            "flexible {flexible}: released {:.4} ms after the current zero",
+            t * 1e3
+        );
+        assert!(t > 3.5e-3 && t < 4.5e-3, "release at {t} s");
+        assert_eq!(format!("{:?}", b.state), before);
+        assert!(!b.has_events());
+        let mut weak = p;
+        weak.magnet.mu_r = 1.0;
+        let b = Breaker::new(weak, &model()).unwrap();
+        assert!(b.calibration().armature_preload < 0.2);
+        assert_eq!(b.instantaneous_release_check().unwrap(), None);
+    }
+}

@@ -8,5 +8,8 @@ pub mod params;
 pub mod pole;
 pub mod variables;
 
-pub use model::{AdvanceError, Breaker, BuildError, Event, State, TripCause};
+pub use model::{
+    AdvanceError, Breaker, BuildError, Event, RELEASE_CHECK_MULTIPLE, RELEASE_CHECK_SPAN,
+    RELEASE_CHECK_STEP, State, TripCause,
+};
 pub use params::Params;

@@ -262,6 +262,15 @@ impl std::fmt::Debug for Breaker {
 /// pull is then about 0.9 of its preload).
 const WAKE_MARGIN: f64 = 0.95;
 
+/// The operation check of the instantaneous release ([`Breaker::instantaneous_release_check`]): the
+/// multiple of Ii (IEC 60947-2 8.3.3.1.2: the release operates at 1.2 Ii), the span (s: one 50 Hz
+/// cycle, two current peaks) and the communication step (s, as scenario (b)).
+pub const RELEASE_CHECK_MULTIPLE: f64 = 1.2;
+/// See [`RELEASE_CHECK_MULTIPLE`].
+pub const RELEASE_CHECK_SPAN: f64 = 0.02;
+/// See [`RELEASE_CHECK_MULTIPLE`].
+pub const RELEASE_CHECK_STEP: f64 = 1e-5;
+
 impl Breaker {
     /// Builds the mechanism of `model`, calibrates the settings, and starts cold (every node at the
     /// ambient temperature), closed and latched, with zero current.
@@ -366,6 +375,45 @@ impl Breaker {
             mech_events: Vec::with_capacity(8),
             pieces: Vec::with_capacity(64),
         })
+    }
+
+    /// The operation check of the calibrated instantaneous release: a copy of this breaker carries
+    /// [`RELEASE_CHECK_MULTIPLE`] Ii (rms, 50 Hz, from a current zero, in steps of
+    /// [`RELEASE_CHECK_STEP`]) for at most [`RELEASE_CHECK_SPAN`]. Returns the time of the latch
+    /// release after the current zero (s), or `None` when the latch held. The calibration sets the
+    /// armature preload from Ii at the rest gap (DESIGN 5.4) and does not by itself make the release
+    /// operate: with a core of `magnet.mu_r` 1 to 3 the armature leaves its rest stop but does not
+    /// drive the trip bar and the latch through. `self` is not changed. About 400 steps, 95 of them
+    /// with the mechanism moving, when the release operates (4.07 ms at the defaults); up to 1700 with
+    /// it moving when it does not (it wakes at 3.1 ms).
+    ///
+    /// # Errors
+    /// The [`AdvanceError`] of the copy when its advance fails.
+    pub fn instantaneous_release_check(&self) -> Result<Option<f64>, AdvanceError> {
+        let mut b = self.clone();
+        b.events.clear();
+        let amp = RELEASE_CHECK_MULTIPLE * std::f64::consts::SQRT_2 * self.params().ii();
+        let w = std::f64::consts::TAU * 50.0;
+        let steps = (RELEASE_CHECK_SPAN / RELEASE_CHECK_STEP).round() as usize;
+        for k in 0..steps {
+            #[allow(clippy::cast_precision_loss)]
+            let (t0, t1) = (
+                k as f64 * RELEASE_CHECK_STEP,
+                (k + 1) as f64 * RELEASE_CHECK_STEP,
+            );
+            let (i0, i1) = (amp * (w * t0).sin(), amp * (w * t1).sin());
+            b.state.current = i0;
+            b.state.current_derivative = (i1 - i0) / RELEASE_CHECK_STEP;
+            b.advance(t0, t1)?;
+            let released = b.drain_events().find_map(|e| match e {
+                Event::LatchReleased { time, .. } => Some(time),
+                _ => None,
+            });
+            if released.is_some() {
+                return Ok(released);
+            }
+        }
+        Ok(None)
     }
 
     /// The parameters (with the values the mechanism fixes: contact force, armature gap, bimetal

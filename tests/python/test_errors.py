@@ -4,6 +4,7 @@ import math
 
 import pytest
 from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import fmi2OK, fmi2Warning
 
 from conftest import initialized
 
@@ -155,6 +156,39 @@ def test_a_main_spring_that_snaps_the_flexible_toggle_through_is_refused_with_th
     f.reset()
     f = initialized(s, vrs)
     f.doStep(0.0, 1.0)
+
+
+@pytest.mark.parametrize("flexible", [True, False])
+def test_a_magnet_without_iron_initializes_with_a_warning_that_the_instantaneous_release_does_not_operate(
+        make_slave, vrs, flexible):
+    # magnet.mu_r = 1 (found by a parameter sweep): the calibrated armature preload is 0.18 N instead of
+    # 30.1 N, and the breaker does not trip at 1.2 Ii (nor at 2 Ii). fmi2ExitInitializationMode runs the
+    # 1.2 Ii release on a copy of the breaker for one 50 Hz cycle and says so, with fmi2Warning; the
+    # instance itself is initialized and steps. With the default magnet it logs the release time instead
+    s = make_slave()
+    f = s.fmu
+    f.setupExperiment(startTime=0.0)
+    f.setReal([vrs["magnet.mu_r"]], [1.0])
+    f.setBoolean([vrs["flexible"]], [flexible])
+    f.enterInitializationMode()
+    n = len(s.messages)
+    assert f.exitInitializationMode() == fmi2Warning
+    warnings = [m for status, _, m in s.messages[n:] if status == fmi2Warning]
+    assert len(warnings) == 1, s.messages[n:]
+    for w in ["the instantaneous release does not operate", "1.2 Ii = 1920 A rms", "20 ms",
+              "calibration.armature_preload", "magnet.mu_r = 1"]:
+        assert w in warnings[0], warnings[0]
+    f.doStep(0.0, 1e-3)
+    f.reset()
+    f.setupExperiment(startTime=0.0)
+    f.setBoolean([vrs["flexible"]], [flexible])
+    f.enterInitializationMode()
+    n = len(s.messages)
+    assert f.exitInitializationMode() == fmi2OK
+    text = " ".join(m for _, _, m in s.messages[n:])
+    released = float(text.split("the latch releases ")[1].split(" ms after the current zero")[0])
+    assert 3.5 < released < 4.5, text  # 4.069 ms, scenario (b)
+    assert not [m for status, _, m in s.messages[n:] if status != fmi2OK]
 
 
 def test_step_past_stop_time_and_wrong_communication_point(make_slave, vrs):

@@ -113,7 +113,8 @@ def test_initialization_logs_the_retained_modes_and_which_the_steps_do_not_resol
     f.enterInitializationMode()
     f.exitInitializationMode()
     model = [m for _, c, m in s.messages if c == "logModel"]
-    assert len(model) == 1, s.messages
+    # the modes, then the operation check of the instantaneous release
+    assert len(model) == 2 and "instantaneous release checked" in model[1], s.messages
     msg = model[0]
     print("\n" + msg)
     listed = msg.split("kHz: ", 1)[1].split(". ", 1)[0].split("; ")

@@ -1,5 +1,6 @@
 //! Inquiry, instantiation, logging, initialization, termination and reset.
 
+use crate::breaker::{RELEASE_CHECK_MULTIPLE, RELEASE_CHECK_SPAN};
 use crate::cosim::Simulation;
 use crate::fmi2::boundary::{FmiError, guard, slice, string, with_instance};
 use crate::fmi2::description::{LOG_CATEGORIES, guid};
@@ -197,7 +198,51 @@ pub extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
             inst.state = State::StepComplete;
             let report = inst.sim.breaker().mechanism().mode_resolution();
             inst.log(fmi2Status::fmi2OK, Category::Model, &report);
-            Ok(fmi2Status::fmi2OK)
+            let b = inst.sim.breaker();
+            let ii = b.params().ii();
+            let what = format!(
+                "{RELEASE_CHECK_MULTIPLE} Ii = {:.0} A rms (50 Hz, from a current zero)",
+                RELEASE_CHECK_MULTIPLE * ii
+            );
+            match b.instantaneous_release_check() {
+                Ok(Some(t)) => {
+                    let msg = format!(
+                        "instantaneous release checked on a copy of the breaker: at {what} the latch \
+                         releases {:.3} ms after the current zero",
+                        t * 1e3
+                    );
+                    inst.log(fmi2Status::fmi2OK, Category::Model, &msg);
+                    Ok(fmi2Status::fmi2OK)
+                }
+                Ok(None) => {
+                    let m = &b.params().magnet;
+                    let msg = format!(
+                        "fmi2ExitInitializationMode: the instantaneous release does not operate within \
+                         one cycle: a copy of the breaker carrying {what} for {:.0} ms did not \
+                         release the latch (IEC 60947-2 allows 0.2 s at 1.2 Ii; a later release is not \
+                         checked). The calibration sets the armature's return-spring preload from Ii \
+                         at the rest gap ({:.3} N, calibration.armature_preload); the armature, \
+                         pulled by the magnet (magnet.mu_r = {}, magnet.saturation = {} T) against \
+                         it, does not drive the trip bar and the latch through in that time. The \
+                         instance is initialized and usable",
+                        RELEASE_CHECK_SPAN * 1e3,
+                        b.calibration().armature_preload,
+                        m.mu_r,
+                        m.saturation
+                    );
+                    inst.log(fmi2Status::fmi2Warning, Category::Warning, &msg);
+                    Ok(fmi2Status::fmi2Warning)
+                }
+                Err(e) => {
+                    let msg = format!(
+                        "fmi2ExitInitializationMode: the operation check of the instantaneous release \
+                         (a copy of the breaker carrying {what}) failed: {e}. The instance is \
+                         initialized and usable"
+                    );
+                    inst.log(fmi2Status::fmi2Warning, Category::Warning, &msg);
+                    Ok(fmi2Status::fmi2Warning)
+                }
+            }
         },
     )
 }
