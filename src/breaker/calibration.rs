@@ -28,11 +28,21 @@ pub enum CalibrationError {
         /// The calibration current, A.
         current: f64,
     },
-    /// The gap comes out negative: the bimetal would push with the release force already at the
-    /// calibration temperature without current.
+    /// The gap comes out negative: even touching the trip bar without a gap, the bimetal at its trip
+    /// temperature would not push the trip bar through the latch's release travel with the push the
+    /// latch needs.
     NegativeGap {
         /// The computed gap, m.
         gap: f64,
+        /// The push on the trip bar that releases the latch (`latch.release_force`), N.
+        push: f64,
+        /// The bimetal tip's travel with the trip bar up to the release (`latch.release_travel`), m.
+        travel: f64,
+        /// The push the bimetal reaches at the end of that travel from zero gap, at its trip
+        /// temperature, N.
+        available: f64,
+        /// The bimetal's trip temperature (the steady state at the calibration current), K.
+        temperature: f64,
     },
     /// The bimetal's free tip deflection at the calibration point exceeds
     /// [`MAX_DEFLECTION_RATIO`] of its length: beyond the small-deflection beam it is modelled as.
@@ -59,9 +69,21 @@ impl std::fmt::Display for CalibrationError {
                 f,
                 "calibration: no thermal steady state at {current} A (resistance runaway)"
             ),
-            Self::NegativeGap { gap } => write!(
+            Self::NegativeGap {
+                gap,
+                push,
+                travel,
+                available,
+                temperature,
+            } => write!(
                 f,
-                "calibration: the trip-bar gap comes out as {gap} m (< 0): the bimetal cannot be set to this Ir"
+                "calibration: the trip-bar gap comes out as {gap:.4e} m (< 0): the bimetal cannot be \
+                 set to this Ir. The latch needs a push of {push:.3} N on the trip bar \
+                 (latch.release_force) after {:.4} mm of travel with it (latch.release_travel); at \
+                 its trip temperature of {temperature:.1} K (calibration.bimetal_trip_temperature) \
+                 the bimetal, touching the trip bar without a gap, pushes {available:.3} N there. The \
+                 main spring's force raises the push the latch needs",
+                travel * 1e3
             ),
             Self::TooMuchDeflection { deflection, length } => write!(
                 f,
@@ -129,7 +151,13 @@ pub fn calibrate(p: &Params, pole: &Pole) -> Result<Calibration, CalibrationErro
     let tripbar_gap =
         p.bimetal.gap_for_force(t_trip, p.latch_release_force) - p.latch_release_travel;
     if tripbar_gap < 0.0 {
-        return Err(CalibrationError::NegativeGap { gap: tripbar_gap });
+        return Err(CalibrationError::NegativeGap {
+            gap: tripbar_gap,
+            push: p.latch_release_force,
+            travel: p.latch_release_travel,
+            available: p.bimetal.tip_stiffness() * (deflection - p.latch_release_travel),
+            temperature: t_trip,
+        });
     }
     let magnetic_threshold = std::f64::consts::SQRT_2 * p.ii();
     let armature_preload = p.magnet.force(magnetic_threshold, p.armature_gap);
@@ -162,5 +190,39 @@ mod tests {
             }
             other => panic!("expected TooMuchDeflection, got {other:?}"),
         }
+    }
+
+    /// A latch that needs more push than the bimetal reaches at its trip temperature from zero gap is
+    /// refused with both pushes, and the gap is their difference over the tip stiffness.
+    #[test]
+    fn a_latch_the_bimetal_cannot_push_off_is_refused_with_both_pushes() {
+        let mut p = Params::default();
+        let pole = Pole::new(p.clone()).unwrap();
+        let ok = calibrate(&p, &pole).unwrap();
+        let k = p.bimetal.tip_stiffness();
+        let reach =
+            k * (p.bimetal.free_deflection(ok.bimetal_trip_temperature) - p.latch_release_travel);
+        assert!(reach > p.latch_release_force);
+        p.latch_release_force = reach + 1.0;
+        let pole = Pole::new(p.clone()).unwrap();
+        let err = calibrate(&p, &pole).unwrap_err();
+        match err {
+            CalibrationError::NegativeGap {
+                gap,
+                push,
+                available,
+                ..
+            } => {
+                assert_eq!(push, reach + 1.0);
+                assert!((available - reach).abs() < 1e-9 * reach);
+                assert!((gap - (available - push) / k).abs() < 1e-12, "{gap}");
+            }
+            other => panic!("expected NegativeGap, got {other:?}"),
+        }
+        let msg = err.to_string();
+        assert!(
+            msg.contains("latch.release_force") && msg.contains("pushes"),
+            "{msg}"
+        );
     }
 }

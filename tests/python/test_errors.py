@@ -129,6 +129,29 @@ def test_a_main_spring_too_weak_to_hold_the_toggle_is_refused_with_the_stops_pul
     f.doStep(0.0, 1.0)
 
 
+@pytest.mark.parametrize("flexible, stiffness", [(True, 90000.0), (False, 160000.0)])
+def test_a_main_spring_whose_latch_the_bimetal_cannot_push_off_is_refused_with_both_pushes(make_slave, vrs,
+                                                                                       flexible, stiffness):
+    # found by a parameter sweep: the push that releases the latch grows with the main spring (5.4 N at
+    # the default; 35.5 N flexible at 90000 N/m, 43.4 N rigid at 160000 N/m), and at its trip temperature
+    # the bimetal, touching the trip bar without a gap, reaches about 35 N. The calibration said only
+    # that the gap came out negative; now it gives both pushes
+    s = make_slave()
+    f = s.fmu
+    f.setupExperiment(startTime=0.0)
+    f.setReal([vrs["spring.main.stiffness"]], [stiffness])
+    f.setBoolean([vrs["flexible"]], [flexible])
+    f.enterInitializationMode()
+    text = expect_error(s, f.exitInitializationMode, "trip-bar gap comes out as", "latch.release_force",
+                        "latch.release_travel", "calibration.bimetal_trip_temperature")
+    need = float(text.split("needs a push of ")[1].split(" N")[0])
+    reach = float(text.split("without a gap, pushes ")[1].split(" N")[0])
+    assert 30.0 < reach < need, text
+    f.reset()
+    f = initialized(s, vrs)
+    f.doStep(0.0, 1.0)
+
+
 def test_a_main_spring_that_snaps_the_flexible_toggle_through_is_refused_with_the_links_mode(make_slave, vrs):
     # 100000 N/m instead of 14400 (found by a parameter sweep): the closed spring's 427 N compress the
     # flexible links so far that the toggle (a shallow von Mises truss) is past its limit point, about
