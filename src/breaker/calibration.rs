@@ -75,16 +75,28 @@ impl std::fmt::Display for CalibrationError {
                 travel,
                 available,
                 temperature,
-            } => write!(
-                f,
-                "calibration: the trip-bar gap comes out as {gap:.4e} m (< 0): the bimetal cannot be \
-                 set to this Ir. The latch needs a push of {push:.3} N on the trip bar \
-                 (latch.release_force) after {:.4} mm of travel with it (latch.release_travel); at \
-                 its trip temperature of {temperature:.1} K (calibration.bimetal_trip_temperature) \
-                 the bimetal, touching the trip bar without a gap, pushes {available:.3} N there. The \
-                 main spring's force raises the push the latch needs",
-                travel * 1e3
-            ),
+            } => {
+                write!(
+                    f,
+                    "calibration: the trip-bar gap comes out as {gap:.4e} m (< 0): the bimetal cannot \
+                     be set to this Ir. The latch needs a push of {push:.3} N on the trip bar \
+                     (latch.release_force) after {:.4} mm of travel with it (latch.release_travel); \
+                     at its trip temperature of {temperature:.1} K \
+                     (calibration.bimetal_trip_temperature) the bimetal, touching the trip bar \
+                     without a gap, ",
+                    travel * 1e3
+                )?;
+                if *available > 0.0 {
+                    write!(f, "pushes {available:.3} N there")?;
+                } else {
+                    f.write_str("does not bend as far as that travel")?;
+                }
+                f.write_str(
+                    ". The push grows with the main spring's force; the bend grows with \
+                     bimetal.specific_deflection and with the trip temperature above \
+                     bimetal.flat_temperature",
+                )
+            }
             Self::TooMuchDeflection { deflection, length } => write!(
                 f,
                 "calibration: the bimetal's free tip deflection at the calibration point comes out as \
