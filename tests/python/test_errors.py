@@ -19,6 +19,27 @@ def expect_error(slave, call, *words):
     return new
 
 
+def enter_initialization(f, vrs, reals=None, booleans=None):
+    """setupExperiment at t = 0, the given Real and Boolean parameters, enterInitializationMode."""
+    f.setupExperiment(startTime=0.0)
+    for name, value in (reals or {}).items():
+        f.setReal([vrs[name]], [value])
+    for name, value in (booleans or {}).items():
+        f.setBoolean([vrs[name]], [value])
+    f.enterInitializationMode()
+
+
+def refused_at_initialization(slave, vrs, reals, *words, booleans=None):
+    """These parameters are refused by fmi2ExitInitializationMode with a log line that has all `words`;
+    afterwards fmi2Reset recovers (the defaults initialize and step). Returns the logged text."""
+    f = slave.fmu
+    enter_initialization(f, vrs, reals, booleans)
+    text = expect_error(slave, f.exitInitializationMode, *words)
+    f.reset()
+    initialized(slave, vrs).doStep(0.0, 1.0)
+    return text
+
+
 def test_do_step_before_initialization_is_an_illegal_call(make_slave):
     s = make_slave()
     expect_error(s, lambda: s.fmu.doStep(0.0, 1.0), "fmi2DoStep", "illegal call sequence", "instantiated")
@@ -87,16 +108,8 @@ def test_extreme_values_are_shown_in_exponent_notation(make_slave, vrs):
 def test_a_bimetal_bent_beyond_its_model_is_refused_at_initialization_and_reset_recovers(make_slave, vrs):
     # 1000 x the specific deflection of the default strip: found by a parameter fuzz, where it kept
     # fmi2ExitInitializationMode busy for minutes in the static creep path; refused at the calibration
-    s = make_slave()
-    f = s.fmu
-    f.setupExperiment(startTime=0.0)
-    f.setReal([vrs["bimetal.specific_deflection"]], [0.02])
-    f.enterInitializationMode()
-    expect_error(s, f.exitInitializationMode, "free tip deflection", "2074.7", "small-deflection",
-                 "bimetal.specific_deflection")
-    f.reset()
-    f = initialized(s, vrs)
-    f.doStep(0.0, 1.0)
+    refused_at_initialization(make_slave(), vrs, {"bimetal.specific_deflection": 0.02}, "free tip deflection",
+                              "2074.7", "small-deflection", "bimetal.specific_deflection")
 
 
 @pytest.mark.parametrize("flexible, words", [
@@ -114,19 +127,11 @@ def test_a_main_spring_too_weak_to_hold_the_toggle_is_refused_with_the_stops_pul
     # 13.3 N rigid. The model file with this spring, run in time from the default closed state
     # (`flextrip simulate`), opens fully by itself: the arm is at 40.0 deg 25 ms later (the default file
     # stays closed)
-    s = make_slave()
-    f = s.fmu
-    f.setupExperiment(startTime=0.0)
-    f.setReal([vrs["spring.main.stiffness"]], [5000.0])
-    f.setBoolean([vrs["flexible"]], [flexible])
-    f.enterInitializationMode()
-    text = expect_error(s, f.exitInitializationMode, "not in static equilibrium on its stops", "`shaft_closed`",
-                        "would have to pull with", *words)
+    text = refused_at_initialization(make_slave(), vrs, {"spring.main.stiffness": 5000.0},
+                                     "not in static equilibrium on its stops", "`shaft_closed`",
+                                     "would have to pull with", *words, booleans={"flexible": flexible})
     pull = float(text.split("would have to pull with ")[1].split(" N")[0])
     assert 10.0 < pull < 15.0, text
-    f.reset()
-    f = initialized(s, vrs)
-    f.doStep(0.0, 1.0)
 
 
 @pytest.mark.parametrize("flexible, stiffness", [(True, 90000.0), (False, 160000.0)])
@@ -136,20 +141,12 @@ def test_a_main_spring_whose_latch_the_bimetal_cannot_push_off_is_refused_with_b
     # the default; 35.5 N flexible at 90000 N/m, 43.4 N rigid at 160000 N/m), and at its trip temperature
     # the bimetal, touching the trip bar without a gap, reaches about 35 N. The calibration said only
     # that the gap came out negative; now it gives both pushes
-    s = make_slave()
-    f = s.fmu
-    f.setupExperiment(startTime=0.0)
-    f.setReal([vrs["spring.main.stiffness"]], [stiffness])
-    f.setBoolean([vrs["flexible"]], [flexible])
-    f.enterInitializationMode()
-    text = expect_error(s, f.exitInitializationMode, "trip-bar gap comes out as", "latch.release_force",
-                        "latch.release_travel", "calibration.bimetal_trip_temperature")
+    text = refused_at_initialization(make_slave(), vrs, {"spring.main.stiffness": stiffness},
+                                     "trip-bar gap comes out as", "latch.release_force", "latch.release_travel",
+                                     "calibration.bimetal_trip_temperature", booleans={"flexible": flexible})
     need = float(text.split("needs a push of ")[1].split(" N")[0])
     reach = float(text.split("without a gap, pushes ")[1].split(" N")[0])
     assert 30.0 < reach < need, text
-    f.reset()
-    f = initialized(s, vrs)
-    f.doStep(0.0, 1.0)
 
 
 def test_a_main_spring_that_snaps_the_flexible_toggle_through_is_refused_with_the_links_mode(make_slave, vrs):
@@ -161,24 +158,15 @@ def test_a_main_spring_that_snaps_the_flexible_toggle_through_is_refused_with_th
     # shorten: the rigid mechanism settles with the same spring (and trips at 1.2 Ii 4.068 ms into scenario
     # (b), `scripts/doe_sweep.py`)
     s = make_slave()
-    f = s.fmu
-    f.setupExperiment(startTime=0.0)
-    f.setReal([vrs["spring.main.stiffness"]], [100000.0])
-    f.enterInitializationMode()
-    text = expect_error(s, f.exitInitializationMode, "no static equilibrium found", "negative eigenvalue",
-                        "`upper_link`", "`lower_link`", "snaps through")
+    text = refused_at_initialization(s, vrs, {"spring.main.stiffness": 100000.0}, "no static equilibrium found",
+                                     "negative eigenvalue", "`upper_link`", "`lower_link`", "snaps through")
     omega2 = float(text.split("omega^2 = ")[1].split(" 1/s^2")[0])
     assert omega2 < 0.0, text
+    f = s.fmu
     f.reset()
-    f.setupExperiment(startTime=0.0)
-    f.setReal([vrs["spring.main.stiffness"]], [100000.0])
-    f.setBoolean([vrs["flexible"]], [False])
-    f.enterInitializationMode()
+    enter_initialization(f, vrs, {"spring.main.stiffness": 100000.0}, {"flexible": False})
     f.exitInitializationMode()
     f.doStep(0.0, 1e-3)
-    f.reset()
-    f = initialized(s, vrs)
-    f.doStep(0.0, 1.0)
 
 
 @pytest.mark.parametrize("flexible", [True, False])
@@ -190,10 +178,7 @@ def test_a_magnet_without_iron_initializes_with_a_warning_that_the_instantaneous
     # instance itself is initialized and steps. With the default magnet it logs the release time instead
     s = make_slave()
     f = s.fmu
-    f.setupExperiment(startTime=0.0)
-    f.setReal([vrs["magnet.mu_r"]], [1.0])
-    f.setBoolean([vrs["flexible"]], [flexible])
-    f.enterInitializationMode()
+    enter_initialization(f, vrs, {"magnet.mu_r": 1.0}, {"flexible": flexible})
     n = len(s.messages)
     assert f.exitInitializationMode() == fmi2Warning
     warnings = [m for status, _, m in s.messages[n:] if status == fmi2Warning]
@@ -203,9 +188,7 @@ def test_a_magnet_without_iron_initializes_with_a_warning_that_the_instantaneous
         assert w in warnings[0], warnings[0]
     f.doStep(0.0, 1e-3)
     f.reset()
-    f.setupExperiment(startTime=0.0)
-    f.setBoolean([vrs["flexible"]], [flexible])
-    f.enterInitializationMode()
+    enter_initialization(f, vrs, booleans={"flexible": flexible})
     n = len(s.messages)
     assert f.exitInitializationMode() == fmi2OK
     text = " ".join(m for _, _, m in s.messages[n:])
