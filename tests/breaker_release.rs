@@ -155,10 +155,11 @@ fn thermal_calibration_values_match_the_mechanism() {
 /// fmi2ExitInitializationMode): with the default magnet the latch releases in the first current loop
 /// of 1.2 Ii (4.07 ms after the current zero, as scenario (b) through fmpy); without iron
 /// (`magnet.mu_r` = 1, found by a parameter sweep) the calibrated preload is 0.18 N and the armature
-/// does not get through the trip bar and the latch in the check's 20 ms. The check leaves the breaker
-/// as it was.
+/// does not get through the trip bar and the latch in the check's 0.2 s (IEC 60947-2). A magnet that
+/// saturates at 0.3 T releases late, 67 ms after the current zero: inside the 0.2 s, so the check
+/// finds it (it did not when it covered only the first cycle). The check leaves the breaker as it was.
 #[test]
-fn the_instantaneous_release_check_finds_a_magnet_without_iron() {
+fn the_instantaneous_release_check_finds_a_magnet_without_iron_and_a_late_release() {
     for flexible in [true, false] {
         let p = Params {
             flexible,
@@ -182,5 +183,16 @@ fn the_instantaneous_release_check_finds_a_magnet_without_iron() {
         let b = Breaker::new(weak, &model()).unwrap();
         assert!(b.calibration().armature_preload < 0.2);
         assert_eq!(b.instantaneous_release_check().unwrap(), None);
+        let mut late = Params {
+            flexible,
+            ..Params::default()
+        };
+        late.magnet.saturation = 0.3;
+        let b = Breaker::new(late, &model()).unwrap();
+        let t = b
+            .instantaneous_release_check()
+            .unwrap()
+            .expect("a late release");
+        assert!(t > 0.06 && t < 0.075, "release at {t} s");
     }
 }

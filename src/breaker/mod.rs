@@ -9,7 +9,7 @@ pub mod pole;
 pub mod variables;
 
 pub use model::{
-    AdvanceError, Breaker, BuildError, Event, RELEASE_CHECK_MULTIPLE, RELEASE_CHECK_SPAN,
-    RELEASE_CHECK_STEP, State, TripCause,
+    AdvanceError, Breaker, BuildError, Event, RELEASE_CHECK_FIRST_CYCLE, RELEASE_CHECK_MULTIPLE,
+    RELEASE_CHECK_SPAN, RELEASE_CHECK_STEP, State, TripCause,
 };
 pub use params::Params;

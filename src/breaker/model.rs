@@ -263,11 +263,14 @@ impl std::fmt::Debug for Breaker {
 const WAKE_MARGIN: f64 = 0.95;
 
 /// The operation check of the instantaneous release ([`Breaker::instantaneous_release_check`]): the
-/// multiple of Ii (IEC 60947-2 8.3.3.1.2: the release operates at 1.2 Ii), the span (s: one 50 Hz
-/// cycle, two current peaks) and the communication step (s, as scenario (b)).
+/// multiple of Ii and the span (s) of IEC 60947-2 8.3.3.1.2 (at 1.2 Ii the release operates within
+/// 0.2 s), the communication step (s, as scenario (b)), and the span of the first current loops (one
+/// 50 Hz cycle, s) after which a release is reported as late.
 pub const RELEASE_CHECK_MULTIPLE: f64 = 1.2;
 /// See [`RELEASE_CHECK_MULTIPLE`].
-pub const RELEASE_CHECK_SPAN: f64 = 0.02;
+pub const RELEASE_CHECK_SPAN: f64 = 0.2;
+/// See [`RELEASE_CHECK_MULTIPLE`].
+pub const RELEASE_CHECK_FIRST_CYCLE: f64 = 0.02;
 /// See [`RELEASE_CHECK_MULTIPLE`].
 pub const RELEASE_CHECK_STEP: f64 = 1e-5;
 
@@ -379,13 +382,14 @@ impl Breaker {
 
     /// The operation check of the calibrated instantaneous release: a copy of this breaker carries
     /// [`RELEASE_CHECK_MULTIPLE`] Ii (rms, 50 Hz, from a current zero, in steps of
-    /// [`RELEASE_CHECK_STEP`]) for at most [`RELEASE_CHECK_SPAN`]. Returns the time of the latch
-    /// release after the current zero (s), or `None` when the latch held. The calibration sets the
-    /// armature preload from Ii at the rest gap (DESIGN 5.4) and does not by itself make the release
-    /// operate: with a core of `magnet.mu_r` 1 to 3 the armature leaves its rest stop but does not
-    /// drive the trip bar and the latch through. `self` is not changed. About 400 steps, 95 of them
-    /// with the mechanism moving, when the release operates (4.07 ms at the defaults); up to 1700 with
-    /// it moving when it does not (it wakes at 3.1 ms).
+    /// [`RELEASE_CHECK_STEP`]) for at most [`RELEASE_CHECK_SPAN`]. Returns the time of the magnetic
+    /// latch release after the current zero (s), or `None` when the latch held. The calibration sets
+    /// the armature preload from Ii at the rest gap (DESIGN 5.4) and does not by itself make the
+    /// release operate: with a core of `magnet.mu_r` 1 to 3 the armature leaves its rest stop but does
+    /// not drive the trip bar and the latch through. `self` is not changed. About 400 steps, 95 of them
+    /// with the mechanism moving, when the release operates (4.07 ms at the defaults, 0.02 s of wall
+    /// time flexible); the whole 0.2 s with the mechanism moving from 3.1 ms when it does not (0.3 to
+    /// 1.0 s of wall time, measured for `magnet.mu_r` 1 and 3 and `magnet.saturation` 0.18 T).
     ///
     /// # Errors
     /// The [`AdvanceError`] of the copy when its advance fails.
@@ -406,7 +410,11 @@ impl Breaker {
             b.state.current_derivative = (i1 - i0) / RELEASE_CHECK_STEP;
             b.advance(t0, t1)?;
             let released = b.drain_events().find_map(|e| match e {
-                Event::LatchReleased { time, .. } => Some(time),
+                Event::LatchReleased {
+                    time,
+                    cause: TripCause::Magnetic,
+                    ..
+                } => Some(time),
                 _ => None,
             });
             if released.is_some() {

@@ -174,8 +174,9 @@ def test_a_magnet_without_iron_initializes_with_a_warning_that_the_instantaneous
         make_slave, vrs, flexible):
     # magnet.mu_r = 1 (found by a parameter sweep): the calibrated armature preload is 0.18 N instead of
     # 30.1 N, and the breaker does not trip at 1.2 Ii (nor at 2 Ii). fmi2ExitInitializationMode runs the
-    # 1.2 Ii release on a copy of the breaker for one 50 Hz cycle and says so, with fmi2Warning; the
-    # instance itself is initialized and steps. With the default magnet it logs the release time instead
+    # 1.2 Ii release on a copy of the breaker for IEC 60947-2's 0.2 s and says so, with fmi2Warning; the
+    # instance itself is initialized and steps. With the default magnet it logs the release time instead,
+    # and with a magnet that saturates at 0.3 T (found by the sweep) the late release inside the 0.2 s
     s = make_slave()
     f = s.fmu
     enter_initialization(f, vrs, {"magnet.mu_r": 1.0}, {"flexible": flexible})
@@ -183,7 +184,7 @@ def test_a_magnet_without_iron_initializes_with_a_warning_that_the_instantaneous
     assert f.exitInitializationMode() == fmi2Warning
     warnings = [m for status, _, m in s.messages[n:] if status == fmi2Warning]
     assert len(warnings) == 1, s.messages[n:]
-    for w in ["the instantaneous release does not operate", "1.2 Ii = 1920 A rms", "20 ms",
+    for w in ["the instantaneous release does not operate", "1.2 Ii = 1920 A rms", "for 200 ms",
               "calibration.armature_preload", "magnet.mu_r = 1"]:
         assert w in warnings[0], warnings[0]
     f.doStep(0.0, 1e-3)
@@ -195,6 +196,16 @@ def test_a_magnet_without_iron_initializes_with_a_warning_that_the_instantaneous
     released = float(text.split("the latch releases ")[1].split(" ms after the current zero")[0])
     assert 3.5 < released < 4.5, text  # 4.069 ms, scenario (b)
     assert not [m for status, _, m in s.messages[n:] if status != fmi2OK]
+    assert "first 20 ms cycle" not in text, text
+    f.reset()
+    enter_initialization(f, vrs, {"magnet.saturation": 0.3}, {"flexible": flexible})
+    n = len(s.messages)
+    assert f.exitInitializationMode() == fmi2OK
+    assert not [m for status, _, m in s.messages[n:] if status != fmi2OK]
+    text = " ".join(m for _, _, m in s.messages[n:])
+    released = float(text.split("the latch releases ")[1].split(" ms after the current zero")[0])
+    assert 60.0 < released < 75.0, text  # 67.26 ms flexible, 67.24 ms rigid
+    assert "not within the first 20 ms cycle" in text, text
 
 
 def test_step_past_stop_time_and_wrong_communication_point(make_slave, vrs):

@@ -1,6 +1,6 @@
 //! Inquiry, instantiation, logging, initialization, termination and reset.
 
-use crate::breaker::{RELEASE_CHECK_MULTIPLE, RELEASE_CHECK_SPAN};
+use crate::breaker::{RELEASE_CHECK_FIRST_CYCLE, RELEASE_CHECK_MULTIPLE, RELEASE_CHECK_SPAN};
 use crate::cosim::Simulation;
 use crate::fmi2::boundary::{FmiError, guard, slice, string, with_instance};
 use crate::fmi2::description::{LOG_CATEGORIES, guid};
@@ -206,9 +206,22 @@ pub extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
             );
             match b.instantaneous_release_check() {
                 Ok(Some(t)) => {
+                    let when = if t <= RELEASE_CHECK_FIRST_CYCLE {
+                        String::new()
+                    } else {
+                        format!(
+                            ": inside the {:.0} ms that IEC 60947-2 allows, but not within the \
+                             first {:.0} ms cycle (the armature, pulled by the magnet against its \
+                             return-spring preload of {:.3} N, needs more than one current loop to \
+                             drive the trip bar and the latch through)",
+                            RELEASE_CHECK_SPAN * 1e3,
+                            RELEASE_CHECK_FIRST_CYCLE * 1e3,
+                            b.calibration().armature_preload
+                        )
+                    };
                     let msg = format!(
                         "instantaneous release checked on a copy of the breaker: at {what} the latch \
-                         releases {:.3} ms after the current zero",
+                         releases {:.3} ms after the current zero{when}",
                         t * 1e3
                     );
                     inst.log(fmi2Status::fmi2OK, Category::Model, &msg);
@@ -217,14 +230,13 @@ pub extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
                 Ok(None) => {
                     let m = &b.params().magnet;
                     let msg = format!(
-                        "fmi2ExitInitializationMode: the instantaneous release does not operate within \
-                         one cycle: a copy of the breaker carrying {what} for {:.0} ms did not \
-                         release the latch (IEC 60947-2 allows 0.2 s at 1.2 Ii; a later release is not \
-                         checked). The calibration sets the armature's return-spring preload from Ii \
-                         at the rest gap ({:.3} N, calibration.armature_preload); the armature, \
-                         pulled by the magnet (magnet.mu_r = {}, magnet.saturation = {} T) against \
-                         it, does not drive the trip bar and the latch through in that time. The \
-                         instance is initialized and usable",
+                        "fmi2ExitInitializationMode: the instantaneous release does not operate: a \
+                         copy of the breaker carrying {what} for {:.0} ms (IEC 60947-2: the release \
+                         operates within 0.2 s at 1.2 Ii) did not release the latch. The calibration \
+                         sets the armature's return-spring preload from Ii at the rest gap ({:.3} N, \
+                         calibration.armature_preload); the armature, pulled by the magnet \
+                         (magnet.mu_r = {}, magnet.saturation = {} T) against it, does not drive the \
+                         trip bar and the latch through. The instance is initialized and usable",
                         RELEASE_CHECK_SPAN * 1e3,
                         b.calibration().armature_preload,
                         m.mu_r,
