@@ -764,6 +764,11 @@ impl Breaker {
                 gap_a = gap_b;
                 continue;
             }
+            // a piece that ends at a located separation ends closed: the gap there is round-off on
+            // the open side, and the arc would ignite at the start of that piece instead of at the
+            // separation (up to a communication step early)
+            let parted = |e: &MechEvent| matches!(*e, MechEvent::Separated(ts) if ts == tb);
+            let gap_b = if mev.iter().any(parted) { 0.0 } else { gap_b };
             let step = ArcStep {
                 t0: ta,
                 h: tb - ta,

@@ -77,6 +77,14 @@ def test_the_opening_events_are_logged_once_each_in_log_events(openings):
     for what, pattern in EVENTS.items():
         hits = [m for _, m in ev if re.search(pattern, m, re.IGNORECASE)]
         assert hits, f"no logEvents message for the {what} (pattern {pattern!r})"
+
+    def at(what):
+        m = next(m for _, m in ev if re.search(EVENTS[what], m, re.IGNORECASE))
+        return float(m.split("t = ")[1].split(" s:")[0])
+
+    # the arc ignites at the separation (until session 19 it was stamped at the start of the internal
+    # piece that ends at the separation, 5.7 us early here)
+    assert at("arc ignition") == pytest.approx(at("contact separation"), abs=1e-9)
     # the imposed sine goes on after the extinction at the 10 ms current zero: the open pole re-strikes
     # on every half-wave that follows; only the first is logged
     restrikes = [m for _, m in ev if re.search(r"re-?strike", m, re.IGNORECASE)]
