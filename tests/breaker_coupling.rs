@@ -204,3 +204,53 @@ fn a_spring_parameter_without_its_spring_in_the_model_is_an_error() {
         "{e}"
     );
 }
+
+/// A master that ends its communication step at a current zero (the voltage-coupled master of
+/// scenario (c) does) passes the slope (0 - i0) / h. In the breaker, i0 + di (t1 - t0) then comes
+/// out at the round-off of the current and the times instead of zero, and of either sign: when it
+/// kept the sign of i0, the arc did not see the zero in this step and burnt on to the next one
+/// (the interruption of scenario (c) moved by one communication step with the last bits of a run).
+/// The current at the step's end is now exactly zero when it lies within that round-off.
+#[test]
+fn a_step_that_ends_at_a_current_zero_extinguishes_the_arc_at_its_end() {
+    use flextrip::physics::arc::ArcPhase;
+    let mut b = Breaker::new(Params::default(), &model()).unwrap();
+    let (dt, mut t) = (10e-6, 0.0);
+    let ii = b.params().ii();
+    let (w, amp) = (
+        2.0 * std::f64::consts::PI * 50.0,
+        1.2 * ii * std::f64::consts::SQRT_2,
+    );
+    // on to a burning arc with the contacts well apart, before the sine's own zero at 10 ms
+    while !(b.state.arc.phase == ArcPhase::Arcing && b.mechanism().st.kin.gap > 2e-3) {
+        assert!(t < 9e-3, "no arc with the contacts 2 mm apart by {t} s");
+        b.state.current = amp * (w * t).sin();
+        b.state.current_derivative = (amp * (w * (t + dt)).sin() - b.state.current) / dt;
+        b.advance(t, t + dt).unwrap();
+        t += dt;
+    }
+    b.drain_events().for_each(drop);
+    let i0 = amp * (w * t).sin();
+    // a step length whose end current, as the breaker computes it, keeps the sign of i0
+    let h = (1..1000)
+        .map(|k| dt * (1.0 + f64::from(k) * 1e-3))
+        .find(|&h| {
+            let x = i0 + (-i0 / h) * ((t + h) - t);
+            x != 0.0 && x.signum() == i0.signum()
+        })
+        .expect("a step whose end current is round-off of the sign of i0");
+    b.state.current = i0;
+    b.state.current_derivative = -i0 / h;
+    b.advance(t, t + h).unwrap();
+    let out: Vec<f64> = b
+        .drain_events()
+        .filter_map(|e| match e {
+            Event::ArcExtinguished { time, .. } => Some(time),
+            _ => None,
+        })
+        .collect();
+    println!("i0 {i0:.3} A, step {h:e} s: extinctions at {out:?}");
+    assert_eq!(out, vec![t + h]);
+    assert_eq!(b.state.arc.phase, ArcPhase::Open);
+    assert_eq!(b.state.current, 0.0);
+}

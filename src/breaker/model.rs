@@ -601,7 +601,17 @@ impl Breaker {
     /// mechanism's integrator fails; the state is then valid at the time the error carries.
     pub fn advance(&mut self, t0: f64, t1: f64) -> Result<(), AdvanceError> {
         let (i0, di) = (self.state.current, self.state.current_derivative);
-        let current_at = |t: f64| i0 + di * (t - t0);
+        // a master that ends its step at a current zero passes the slope (0 - i0) / h, and
+        // i0 + di (t1 - t0) then comes out at the round-off of i0 and of the times (t1 - t0 is not
+        // the master's h to the last bit), of either sign, instead of zero: the arc saw the zero at
+        // the end of this step or only at the start of the next one by chance (the interruption in
+        // scenario (c) moved by a communication step with the last bits of a run)
+        let i_end = {
+            let x = i0 + di * (t1 - t0);
+            let roundoff = 4.0 * f64::EPSILON * (i0.abs() + di.abs() * (t1 - t0 + t1.abs()));
+            if x.abs() <= roundoff { 0.0 } else { x }
+        };
+        let current_at = |t: f64| if t == t1 { i_end } else { i0 + di * (t - t0) };
         let tb0 = self.state.temperatures[BIMETAL];
         let saved = self.state.clone();
         let gap0 = self.mech.st.kin.gap;
