@@ -176,7 +176,8 @@ def test_a_magnet_without_iron_initializes_with_a_warning_that_the_instantaneous
     # 30.1 N, and the breaker does not trip at 1.2 Ii (nor at 2 Ii). fmi2ExitInitializationMode runs the
     # 1.2 Ii release on a copy of the breaker for IEC 60947-2's 0.2 s and says so, with fmi2Warning; the
     # instance itself is initialized and steps. With the default magnet it logs the release time instead,
-    # and with a magnet that saturates at 0.3 T (found by the sweep) the late release inside the 0.2 s
+    # and with a magnet that saturates at 0.3 T (found by the sweep) the release 67 ms after the current
+    # zero, inside the 0.2 s but after the first cycle, logged as late with fmi2OK
     s = make_slave()
     f = s.fmu
     enter_initialization(f, vrs, {"magnet.mu_r": 1.0}, {"flexible": flexible})
