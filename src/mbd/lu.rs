@@ -76,7 +76,8 @@ impl Lu {
         let w = n.div_ceil(64);
         let pat = &mut self.pattern;
         pat.reset(n, w);
-        for (r, row) in a.chunks_exact(n).enumerate() {
+        // (n = 0: no rows; `chunks_exact` only refuses a zero size)
+        for (r, row) in a.chunks_exact(n.max(1)).enumerate() {
             let bits = &mut pat.bits[r * w..(r + 1) * w];
             for (word, seg) in bits.iter_mut().zip(row.chunks(64)) {
                 *word = nonzero_bits(seg);
@@ -365,6 +366,10 @@ mod tests {
             assert!((b[i] - x_true[i]).abs() < 3.0 * 3.0 * f64::EPSILON * 8.0);
         }
         assert_eq!(Lu::new(2).factor(&mut [1.0, 2.0, 2.0, 4.0]), Err(1));
+        let mut empty = Lu::new(0);
+        assert_eq!(empty.factor(&mut []), Ok(()));
+        assert_eq!(empty.nonzeros(), 0);
+        empty.solve(&mut [], &mut []);
     }
 
     #[test]
