@@ -6,15 +6,19 @@
 //!
 //! ```text
 //! cargo build --release --example trip_profile
-//! target/release/examples/trip_profile [flexible|rigid] [--phases] [--model-dir DIR] [--modes N]
+//! target/release/examples/trip_profile [flexible|rigid] [--phases] [--model-dir DIR] [--modes N] \
+//!     [--repeat N]
 //! valgrind --tool=callgrind --collect-atstart=no --toggle-collect='*measured_do_steps*' \
 //!     target/release/examples/trip_profile flexible
 //! ```
 //!
 //! `--phases` adds a table per 0.1 ms of the opening (wall time, steps, rejected steps, Newton
 //! iterations); `--model-dir DIR` loads `DIR/mccb.toml` instead of the packaged model file, so that a
-//! setting can be varied without rebuilding; `--modes N` sets the FMI parameter `flex.modes` (default 4). The instruction count is that of the callgrind run's
-//! `measured_do_steps` (deterministic, unlike the wall times).
+//! setting can be varied without rebuilding; `--modes N` sets the FMI parameter `flex.modes`
+//! (default 4); `--repeat N` runs the 800 doSteps N times more, each on a clone of the simulation
+//! taken at the release, and prints the median and the minimum of the N totals: a wall time of the
+//! opening alone, without the setup, and a run long enough for `perf record`. The instruction count
+//! is that of the callgrind run's `measured_do_steps` (deterministic, unlike the wall times).
 
 use flextrip::breaker::mechanism::Mode;
 use flextrip::breaker::variables::ValueType;
@@ -66,6 +70,7 @@ fn run() -> Result<(), String> {
     let mut phases = false;
     let mut model_dir: Option<PathBuf> = None;
     let mut modes: Option<f64> = None;
+    let mut repeat = 0usize;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -82,10 +87,16 @@ fn run() -> Result<(), String> {
                         .map_err(|_| format!("--modes {n:?}: not a number"))?,
                 );
             }
+            "--repeat" => {
+                let n = args.next().ok_or("--repeat needs a count")?;
+                repeat = n
+                    .parse()
+                    .map_err(|_| format!("--repeat {n:?}: not a count"))?;
+            }
             other => {
                 return Err(format!(
                     "unknown argument {other:?}; usage: trip_profile [flexible|rigid] [--phases] \
-                     [--model-dir DIR] [--modes N]"
+                     [--model-dir DIR] [--modes N] [--repeat N]"
                 ));
             }
         }
@@ -117,6 +128,7 @@ fn run() -> Result<(), String> {
         .integrator
         .ok_or("no integrator state after the release")?
         .stats;
+    let at_release = (repeat > 0).then(|| s.clone());
     let rows = measured_do_steps(&mut s, amp, t)?;
     let end = s
         .breaker()
@@ -146,6 +158,27 @@ fn run() -> Result<(), String> {
         walls[walls.len() / 2] * 1e6,
         walls[walls.len() - 1] * 1e6
     );
+    if let Some(start) = at_release {
+        let mut totals = Vec::with_capacity(repeat);
+        for _ in 0..repeat {
+            let mut c = start.clone();
+            let again = measured_do_steps(&mut c, amp, t)?;
+            // a clone continues bit-identically (scenario (e)), so every repeat takes the same steps
+            if again.iter().zip(&rows).any(|(a, b)| a.counts != b.counts) {
+                return Err("a repeat on a clone took other steps than the first run".into());
+            }
+            totals.push(again.iter().map(|r| r.wall).sum::<f64>());
+        }
+        totals.sort_by(f64::total_cmp);
+        println!(
+            "  {repeat} repeats of the {MEASURED} doSteps (noisy): median {:.2} ms, minimum {:.2} ms \
+             ({:.1} / {:.1} us per doStep)",
+            totals[totals.len() / 2] * 1e3,
+            totals[0] * 1e3,
+            totals[totals.len() / 2] * 1e6 / MEASURED as f64,
+            totals[0] * 1e6 / MEASURED as f64
+        );
+    }
     if phases {
         println!("  from release, ms | wall, us | steps | rejected | Newton iterations");
         for (k, chunk) in rows.chunks(10).enumerate() {
