@@ -7,7 +7,10 @@ closing at a voltage zero, through the voltage-coupled master of flextrip_tools.
 - the FMU's share of that loop: the time inside fmi2DoStep, measured around the ctypes call itself
   (flextrip_tools.instance.Breaker.step), over the loop's wall time,
 - the mean, the median and the worst single fmi2DoStep, and the share of the time inside fmi2DoStep
-  that the slowest 1 % of the doSteps take (a few slow doSteps, at impacts, weigh heavily in the mean).
+  that the slowest 1 % of the doSteps take (a few slow doSteps, at impacts, weigh heavily in the mean),
+- "x real time": the time inside fmi2DoStep over the simulated time (1 would be real time for the FMU
+  alone; the Python master's own time comes on top). Compare it across --steps: once the integrator's
+  own steps are shorter than the communication step, a longer communication step does not help.
 
 An FMU without the arc (before issue 5's coupling) is run with the resistance-coupled master instead, and
 the report says so. Progress goes to stderr, the results to stdout."""
@@ -61,6 +64,7 @@ def once(pkg, h, t_end, after, params=None):
         "median": statistics.median(d),
         "worst": max(d),
         "tail": sum(slowest) / sum(d),
+        "rt": sum(d) / res.t[-1],  # the runs start at t = 0
         "end": res.t[-1],
         "interruption": getattr(res, "interruption", math.nan),
         "internal": steps,
@@ -104,14 +108,14 @@ def main():
             rows.append((h, None, runs[0]))
             continue
         med = {key: statistics.median(r[key] for r in runs)
-               for key in ("n", "wall", "rate", "share", "mean", "median", "worst", "tail")}
+               for key in ("n", "wall", "rate", "share", "mean", "median", "worst", "tail", "rt")}
         rows.append((h, med, runs[0]))
     print(f"scenario (c), 20 kA prospective at 400 V, pf 0.25, medians of {args.repeats} run(s)"
           + "".join(f", {k} = {v:g}" for k, v in params.items())
           + ("" if rows[0][2]["coupled"] else " -- this FMU has no arc: resistance-coupled master, no interruption"))
     print(f"  {'step':>6} {'doSteps':>8} {'doSteps/s':>10} {'wall (s)':>9} {'FMU share':>10} "
-          f"{'mean doStep':>12} {'median':>10} {'worst doStep':>13} {'slowest 1 %':>12} {'interrupted':>12} "
-          f"{'internal steps':>15}")
+          f"{'mean doStep':>12} {'median':>10} {'worst doStep':>13} {'slowest 1 %':>12} {'x real time':>12} "
+          f"{'interrupted':>12} {'internal steps':>15}")
     for h, m, first in rows:
         if m is None:
             print(f"  {h * 1e6:4g} us  FAILED after {first['n']} doSteps: {first['failed']}")
@@ -119,7 +123,7 @@ def main():
         intr = first["interruption"]
         print(f"  {h * 1e6:4g} us {m['n']:8.0f} {m['rate']:10.0f} {m['wall']:9.3f} {100 * m['share']:9.1f} % "
               f"{m['mean'] * 1e6:9.2f} us {m['median'] * 1e6:7.2f} us {m['worst'] * 1e6:10.1f} us "
-              f"{100 * m['tail']:10.1f} % "
+              f"{100 * m['tail']:10.1f} % {m['rt']:12.2f} "
               f"{(f'{intr * 1e3:.3f} ms' if not math.isnan(intr) else '-'):>12} {first['internal']:15d}")
 
 
