@@ -11,6 +11,7 @@
 
 mod common;
 
+use flextrip::mbd::model_file::ModelFile;
 use flextrip::mbd::{ConstraintEval, MbsProblem, System, row_dot};
 
 fn state(sys: &System) -> (Vec<f64>, Vec<f64>) {
@@ -140,6 +141,7 @@ fn check(name: &str, gravity: Option<[f64; 2]>) {
         used.hess_lambda, fresh.hess_lambda,
         "{name}: hess of a used buffer"
     );
+    values_alone(name, &sys);
     // the block-by-block M a is the dense product bit for bit (the sum order of row_dot)
     let mut m = vec![0.0; n * n];
     sys.mass(&q, &mut m);
@@ -153,6 +155,66 @@ fn check(name: &str, gravity: Option<[f64; 2]>) {
             "{name}: (M a)[{i}] = {x} against {dense}"
         );
     }
+}
+
+/// The constraint values alone (`values_only`, the Newton iteration's convergence test) are the full
+/// evaluation's bit for bit (rows, activity, scales), into a buffer last filled at another state
+/// and topology, and they are the values alone: the Jacobian stays as that evaluation left it.
+fn values_alone(name: &str, sys: &System) {
+    let (n, nc) = (sys.n_q(), sys.n_c());
+    let topo = sys.initial_topology();
+    let (q, v) = state(sys);
+    let t = 0.37;
+    let other: Vec<f64> = (0..n)
+        .map(|k| q[k] + 0.01 * ((k as f64) * 1.3).cos())
+        .collect();
+    let lambda: Vec<f64> = (0..nc).map(|r| 1.0 + 0.3 * r as f64).collect();
+    let mut half = topo.clone();
+    for (k, on) in half.active.iter_mut().enumerate() {
+        *on = k % 2 == 0;
+    }
+    let mut all = topo.clone();
+    all.active.iter_mut().for_each(|x| *x = true);
+    let bits = |x: &[f64]| x.iter().map(|y| y.to_bits()).collect::<Vec<_>>();
+    for tp in [&topo, &half, &all] {
+        let mut full = ConstraintEval::new(n, nc);
+        sys.constraints(t, &q, &v, Some(&lambda), tp, &mut full);
+        let mut vals = ConstraintEval::new(n, nc);
+        sys.constraints(t, &other, &v, None, &all, &mut vals);
+        let jac_before = bits(&vals.jac);
+        vals.values_only = true;
+        sys.constraints(t, &q, &v, None, tp, &mut vals);
+        assert_eq!(bits(&vals.phi), bits(&full.phi), "{name}: Psi alone");
+        assert_eq!(vals.active, full.active, "{name}: rows active, Psi alone");
+        assert_eq!(
+            bits(&vals.scale),
+            bits(&full.scale),
+            "{name}: row scales, Psi alone"
+        );
+        assert_eq!(
+            bits(&vals.jac),
+            jac_before,
+            "{name}: Psi_q untouched by Psi alone"
+        );
+    }
+}
+
+#[test]
+fn the_constraint_values_alone_are_the_full_evaluations_on_stops_and_the_breaker() {
+    // every constraint kind: the zoo's joints and drivers, the stops' resting rows (on rigid and
+    // flexible bodies), and the default breaker mechanism
+    for name in [
+        "jacobian_zoo",
+        "flex_zoo",
+        "falling_stop",
+        "flexible_stop",
+        "quasistatic_latch",
+    ] {
+        values_alone(name, &common::model(name).build().unwrap());
+    }
+    let mccb = concat!(env!("CARGO_MANIFEST_DIR"), "/fmu/resources/mccb.toml");
+    let sys = ModelFile::load(mccb).unwrap().build().unwrap();
+    values_alone("mccb", &sys);
 }
 
 #[test]
@@ -178,4 +240,11 @@ fn analytic_jacobians_match_finite_differences_on_flexible_bodies() {
     check("spin_up", Some([0.7, -9.81]));
     check("flexible_slider_crank", Some([0.7, -9.81]));
     check("flex_zoo", None);
+}
+
+#[test]
+fn analytic_jacobians_match_finite_differences_on_a_rigid_stop() {
+    // the resting row of a stop (constraint kind Stop); on a flexible body its Hessian leaves out
+    // the second derivatives of the node kinematics by design (`PairMap`), so only its values
+    check("falling_stop", None);
 }

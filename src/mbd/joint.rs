@@ -83,6 +83,38 @@ impl Constraint {
         self.eval_states(&si, &sj, t, out);
     }
 
+    /// The values Psi alone of [`Constraint::eval_states`] into `out[..rows()]`, m or rad: the same
+    /// operations, so the same bits, without the gradients and Hessians (the convergence test of
+    /// a Newton iteration needs only the residual).
+    pub fn values(&self, si: &MarkerState, sj: &MarkerState, t: f64, out: &mut [f64]) {
+        let d = sj.r - si.r;
+        match &self.kind {
+            ConstraintKind::Revolute => {
+                out[0] = d.x;
+                out[1] = d.y;
+            }
+            ConstraintKind::Prismatic => {
+                out[0] = pair::projection_value(si, sj, pair::body_axis(si, FRAC_PI_2), 0.0);
+                out[1] = pair::relative_angle_value(si, sj, self.offset);
+            }
+            ConstraintKind::Fixed => {
+                out[0] = d.x;
+                out[1] = d.y;
+                out[2] = pair::relative_angle_value(si, sj, self.offset);
+            }
+            ConstraintKind::RevoluteDriver(p) => {
+                out[0] = pair::relative_angle_value(si, sj, p.eval(t).0);
+            }
+            ConstraintKind::PrismaticDriver(p) => {
+                out[0] = pair::projection_value(si, sj, pair::body_axis(si, 0.0), p.eval(t).0);
+            }
+            ConstraintKind::Stop => {
+                let a = pair::body_axis(si, FRAC_PI_2);
+                out[0] = pair::projection_value(si, sj, a, self.offset);
+            }
+        }
+    }
+
     /// [`Constraint::eval`] with markers i and j already evaluated (`si`, `sj`).
     pub fn eval_states(&self, si: &MarkerState, sj: &MarkerState, t: f64, out: &mut [Row]) {
         let (si, sj) = (*si, *sj);

@@ -76,8 +76,26 @@ pub fn of_separation(
 /// marker i (beta = 0: its x axis, beta = pi/2: its normal), turning with body i.
 #[must_use]
 pub fn body_axis_projection(si: &MarkerState, sj: &MarkerState, beta: f64, offset: f64) -> Local {
+    projection_on_axis(si, sj, body_axis(si, beta), offset)
+}
+
+/// The unit axis (cos(phi_i + beta), sin(phi_i + beta)) of marker i.
+#[must_use]
+pub fn body_axis(si: &MarkerState, beta: f64) -> Vec2 {
     let (s, c) = (si.phi + beta).sin_cos();
-    projection_on_axis(si, sj, Vec2::new(c, s), offset)
+    Vec2::new(c, s)
+}
+
+/// The value alone of [`projection_on_axis`], a . d - offset (the same operations, so the same bits).
+#[must_use]
+pub fn projection_value(si: &MarkerState, sj: &MarkerState, a: Vec2, offset: f64) -> f64 {
+    a.dot(&(sj.r - si.r)) - offset
+}
+
+/// The value alone of [`relative_angle`] (the same operations, so the same bits), rad.
+#[must_use]
+pub fn relative_angle_value(si: &MarkerState, sj: &MarkerState, offset: f64) -> f64 {
+    sj.phi - si.phi - offset
 }
 
 #[allow(clippy::needless_range_loop)] // k indexes the gradient, the Hessian and the Jacobian
@@ -88,7 +106,7 @@ pub fn projection_on_axis(si: &MarkerState, sj: &MarkerState, a: Vec2, offset: f
     let ap = perp(a);
     let d = sj.r - si.r;
     let j = jd(si, sj);
-    let mut out = of_separation(si, sj, a.dot(&d) - offset, a, [0.0; 4]);
+    let mut out = of_separation(si, sj, projection_value(si, sj, a, offset), a, [0.0; 4]);
     out.grad[2] += ap.dot(&d);
     for k in 0..6 {
         let c = ap.dot(&j[k]);
@@ -103,7 +121,7 @@ pub fn projection_on_axis(si: &MarkerState, sj: &MarkerState, a: Vec2, offset: f
 #[must_use]
 pub fn relative_angle(si: &MarkerState, sj: &MarkerState, offset: f64) -> Local {
     let mut out = Local {
-        value: sj.phi - si.phi - offset,
+        value: relative_angle_value(si, sj, offset),
         ..Local::default()
     };
     out.grad[2] = -1.0;

@@ -57,6 +57,11 @@ pub struct ConstraintEval {
     /// iteration of a step needs only Psi and Psi_q and clears it for its evaluations; a problem
     /// may then leave `gamma` as it is.
     pub with_gamma: bool,
+    /// Whether only `phi`, `active` and `scale` are needed (default false): the Newton iteration
+    /// sets it for the evaluation that tests the convergence of a step once its corrections have
+    /// converged, which needs only the residual. A problem may then leave `jac`, `phi_t`, `gamma`
+    /// and `hess_lambda` as they are (and ignore `lambda`); one that fills them anyway is correct.
+    pub values_only: bool,
 }
 
 impl ConstraintEval {
@@ -72,6 +77,7 @@ impl ConstraintEval {
             scale: vec![1.0; nc],
             hess_lambda: vec![0.0; nq * nq],
             with_gamma: true,
+            values_only: false,
         }
     }
 

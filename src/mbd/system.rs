@@ -856,6 +856,32 @@ impl MbsProblem for System {
         out: &mut ConstraintEval,
     ) {
         let n = self.n_q();
+        if out.values_only {
+            // Psi alone (the same bits as below), for a convergence test: no pair maps, gradients,
+            // Hessians or scatters
+            let fr = self.frames_at(q);
+            let mut vals = [0.0; 3];
+            for (k, c) in self.constraints.iter().enumerate() {
+                let r0 = self.row_start[k];
+                let nr = c.rows();
+                let (si, sj) = (
+                    self.marker_state(&fr, c.mi, q, v),
+                    self.marker_state(&fr, c.mj, q, v),
+                );
+                c.values(&si, &sj, t, &mut vals[..nr]);
+                for (kr, x) in vals[..nr].iter().enumerate() {
+                    let r = r0 + kr;
+                    out.phi[r] = *x;
+                    out.active[r] = topo.active[k];
+                    out.scale[r] = if c.row_is_length(kr) {
+                        self.length_scale
+                    } else {
+                        1.0
+                    };
+                }
+            }
+            return;
+        }
         // a row writes only the columns of the bodies of its two markers, and its Hessian only
         // their blocks: those are zeroed, the rest of the buffers stays zero from
         // `ConstraintEval::new` (zeroing the dense n_q x n_q Hessian cost more than filling it)

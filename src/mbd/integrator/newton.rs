@@ -21,7 +21,8 @@
 //! remaining Newton error eta |dq|, eta = theta / (1 - theta), so that a step converges after one or
 //! two corrections when the matrix is good, and the matrix is rebuilt for the next step when theta
 //! exceeds `THETA_REFRESH`. Each iteration evaluates the constraints first and the forces only
-//! when it goes on (the last evaluation of a step only tests convergence).
+//! when it goes on; once the corrections have converged, the constraint values alone decide
+//! (`ConstraintEval::values_only`).
 
 use super::settings::{Coefficients, JacobianStrategy, Settings};
 use super::state::State;
@@ -113,24 +114,33 @@ pub(crate) fn try_step<P: MbsProblem>(
     let mut stalled = false;
     for it in 0..=set.max_newton {
         let need = !st.newton.valid || set.jacobian == JacobianStrategy::RefreshEveryIteration;
+        let converged = dq_norm <= set.newton_tol
+            || dq_norm * eta <= RATE_TOL_FACTOR * set.newton_tol
+            || stalled;
+        // once the corrections have converged only the constraint residual decides: the values
+        // alone first (about a third of the constraint evaluations are these tests), and the whole
+        // evaluation only if the residual is not met yet (it gives the same values)
+        if it > 0 && converged {
+            ws.ce.values_only = true;
+            p.constraints(t1, &st.q, &st.v, None, &st.topology, &mut ws.ce);
+            ws.ce.values_only = false;
+            let res = ws.ce.scaled_residual();
+            if res <= set.phi_tol {
+                ws.residual = res;
+                st.newton.eta = eta;
+                st.newton.eta_h = h;
+                if it > 1 && eta / (1.0 + eta) > THETA_REFRESH {
+                    st.newton.valid = false;
+                }
+                return Ok(());
+            }
+        }
         let lam = if need { Some(&st.lambda[..]) } else { None };
-        // constraints first: the convergence test needs only them, the forces only when iterating on
+        // constraints first (the forces only when iterating on)
         ws.ce.with_gamma = false;
         p.constraints(t1, &st.q, &st.v, lam, &st.topology, &mut ws.ce);
         ws.ce.with_gamma = true;
         let res = ws.ce.scaled_residual();
-        let converged = dq_norm <= set.newton_tol
-            || dq_norm * eta <= RATE_TOL_FACTOR * set.newton_tol
-            || stalled;
-        if it > 0 && converged && res <= set.phi_tol {
-            ws.residual = res;
-            st.newton.eta = eta;
-            st.newton.eta_h = h;
-            if it > 1 && eta / (1.0 + eta) > THETA_REFRESH {
-                st.newton.valid = false;
-            }
-            return Ok(());
-        }
         if it == set.max_newton || !res.is_finite() {
             break;
         }
