@@ -159,7 +159,9 @@ fn check(name: &str, gravity: Option<[f64; 2]>) {
 
 /// The constraint values alone (`values_only`, the Newton iteration's convergence test) are the full
 /// evaluation's bit for bit (rows, activity, scales), into a buffer last filled at another state
-/// and topology, and they are the values alone: the Jacobian stays as that evaluation left it.
+/// and topology, and they are the values alone: the Jacobian stays as that evaluation left it. The
+/// same for the contacts' gaps and tangential coordinates (`Contact::gap_and_s`, the event
+/// functions).
 fn values_alone(name: &str, sys: &System) {
     let (n, nc) = (sys.n_q(), sys.n_c());
     let topo = sys.initial_topology();
@@ -197,12 +199,31 @@ fn values_alone(name: &str, sys: &System) {
             "{name}: Psi_q untouched by Psi alone"
         );
     }
+    // the contacts' gap and tangential coordinate alone (the event functions) are those of their
+    // full states, at the test state and at a second one
+    for qs in [&q, &other] {
+        for (k, ct) in sys.contacts.iter().enumerate() {
+            let (si, sj) = (
+                sys.markers[ct.mi].eval(qs, &v),
+                sys.markers[ct.mj].eval(qs, &v),
+            );
+            let full = ct.state_of(&si, &sj);
+            let (gap, s) = ct.gap_and_s(&si, &sj);
+            assert_eq!(
+                gap.to_bits(),
+                full.gap.value.to_bits(),
+                "{name}: gap {k} alone"
+            );
+            assert_eq!(s.to_bits(), full.s.to_bits(), "{name}: s {k} alone");
+        }
+    }
 }
 
 #[test]
 fn the_constraint_values_alone_are_the_full_evaluations_on_stops_and_the_breaker() {
     // every constraint kind: the zoo's joints and drivers, the stops' resting rows (on rigid and
-    // flexible bodies), and the default breaker mechanism
+    // flexible bodies), and the default breaker mechanism (line and circle contacts, inside and
+    // outside, with faces)
     for name in [
         "jacobian_zoo",
         "flex_zoo",

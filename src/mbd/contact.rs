@@ -153,6 +153,31 @@ impl Contact {
         }
     }
 
+    /// The gap (m) and the tangential coordinate s (m) alone of [`Contact::state_of`]: the same
+    /// operations, so the same bits, without the gradient and Hessian (the event functions need
+    /// only the values).
+    #[must_use]
+    pub fn gap_and_s(&self, si: &MarkerState, sj: &MarkerState) -> (f64, f64) {
+        let d = sj.r - si.r;
+        let (sn, cs) = si.phi.sin_cos();
+        let u = Vec2::new(cs, sn);
+        match self.surface {
+            Surface::Line => (
+                pair::projection_value(si, sj, perp(u), self.point_radius),
+                u.dot(&d),
+            ),
+            Surface::Circle { radius, inside } => {
+                let (l, n) = pair::distance_value(si, sj, 0.0);
+                let s = radius * cross(u, n).atan2(u.dot(&n));
+                if inside {
+                    (radius - self.point_radius - l, s)
+                } else {
+                    (l - (radius + self.point_radius), s)
+                }
+            }
+        }
+    }
+
     /// Whether a point in state `cs` at a face end lies behind the face: it penetrates deeper than
     /// the edge radius (`edge`), so that coming onto the face from that end it has met the end of the
     /// part (not modelled by this contact), not the rounded edge. Always false for a contact without

@@ -133,7 +133,7 @@ pub fn relative_angle(si: &MarkerState, sj: &MarkerState, offset: f64) -> Local 
 #[must_use]
 pub fn distance(si: &MarkerState, sj: &MarkerState, offset: f64) -> (Local, Vec2) {
     let d = sj.r - si.r;
-    let l = d.norm();
+    let l = distance_length(d);
     let (n, hd) = if l > 1e-300 {
         let n = d / l;
         (
@@ -149,6 +149,25 @@ pub fn distance(si: &MarkerState, sj: &MarkerState, offset: f64) -> (Local, Vec2
         (Vec2::new(1.0, 0.0), [0.0; 4])
     };
     (of_separation(si, sj, l - offset, n, hd), n)
+}
+
+/// |d| of [`distance`] (one expression for both).
+fn distance_length(d: Vec2) -> f64 {
+    d.norm()
+}
+
+/// The value |d| - offset and the direction alone of [`distance`] (the same operations, so the same
+/// bits).
+#[must_use]
+pub fn distance_value(si: &MarkerState, sj: &MarkerState, offset: f64) -> (f64, Vec2) {
+    let d = sj.r - si.r;
+    let l = distance_length(d);
+    let n = if l > 1e-300 {
+        d / l
+    } else {
+        Vec2::new(1.0, 0.0)
+    };
+    (l - offset, n)
 }
 
 impl Local {

@@ -648,23 +648,25 @@ impl System {
         topo: &Topology,
     ) -> f64 {
         let state = |m: usize| self.marker_state(frames, m, q, v);
+        // values alone (the same bits as the contact states and constraint rows the forces and
+        // the Newton iteration use), no gradients or Hessians
         let contact = |c: usize| {
             let ct = &self.contacts[c];
-            ct.state_of(&state(ct.mi), &state(ct.mj))
+            ct.gap_and_s(&state(ct.mi), &state(ct.mj))
         };
         match self.events[i] {
-            EventSource::ContactGap(c) => contact(c).gap.value,
-            EventSource::FaceStart(c) => contact(c).s - self.contacts[c].face.map_or(0.0, |f| f.0),
-            EventSource::FaceEnd(c) => self.contacts[c].face.map_or(0.0, |f| f.1) - contact(c).s,
+            EventSource::ContactGap(c) => contact(c).0,
+            EventSource::FaceStart(c) => contact(c).1 - self.contacts[c].face.map_or(0.0, |f| f.0),
+            EventSource::FaceEnd(c) => self.contacts[c].face.map_or(0.0, |f| f.1) - contact(c).1,
             EventSource::Stop(s) => {
                 let k = self.stops[s].constraint;
                 if topo.active[k] {
                     -lambda[self.row_start[k]]
                 } else {
                     let c = &self.constraints[k];
-                    let mut rows = [Row::default(); 1];
-                    c.eval_states(&state(c.mi), &state(c.mj), t, &mut rows);
-                    rows[0].f.value
+                    let mut value = [0.0; 1];
+                    c.values(&state(c.mi), &state(c.mj), t, &mut value);
+                    value[0]
                 }
             }
             EventSource::Switch(w) => match self.switches[w].condition {
