@@ -74,25 +74,37 @@ impl Lu {
         let n = self.n;
         let a = &mut a[..n * n];
         let w = n.div_ceil(64);
-        let pat = &mut self.pattern;
-        pat.reset(n, w);
+        self.pattern.reset(n, w);
+        // the buffers as slices, once: their pointers and lengths then stay in registers instead of
+        // being reloaded from the vectors at every access
+        let Pattern {
+            bits,
+            col_rows,
+            col_len,
+            pos,
+            ubits,
+            pairs,
+        } = &mut self.pattern;
+        let (bits, col_rows, col_len) = (&mut bits[..], &mut col_rows[..], &mut col_len[..]);
+        let (pos, ubits, pairs) = (&mut pos[..], &mut ubits[..], &mut pairs[..]);
+        let piv = &mut self.piv[..];
         // (n = 0: no rows; `chunks_exact` only refuses a zero size)
         for (r, row) in a.chunks_exact(n.max(1)).enumerate() {
-            let bits = &mut pat.bits[r * w..(r + 1) * w];
-            for (word, seg) in bits.iter_mut().zip(row.chunks(64)) {
+            let rbits = &mut bits[r * w..(r + 1) * w];
+            for (word, seg) in rbits.iter_mut().zip(row.chunks(64)) {
                 *word = nonzero_bits(seg);
             }
-            for (wi, &word) in bits.iter().enumerate() {
+            for (wi, &word) in rbits.iter().enumerate() {
                 let mut m = word;
                 while m != 0 {
                     let c = wi * 64 + m.trailing_zeros() as usize;
                     m &= m - 1;
-                    pat.col_rows[c * n + pat.col_len[c]] = r;
-                    pat.col_len[c] += 1;
+                    col_rows[c * n + col_len[c]] = r;
+                    col_len[c] += 1;
                 }
             }
         }
-        for (k, p) in self.piv.iter_mut().enumerate() {
+        for (k, p) in piv.iter_mut().enumerate() {
             *p = k;
         }
         self.u_col.clear();
@@ -101,14 +113,14 @@ impl Lu {
         for k in 0..n {
             // pivot: the largest |a_ik| of the rows at positions >= k, the first in position order
             // among equals (the row at position k wins ties, as in the sweep from k down)
-            let rk = self.piv[k];
+            let rk = piv[k];
             let mut p = rk;
             let mut best = a[rk * n + k].abs();
-            for &r in &pat.col_rows[k * n..k * n + pat.col_len[k]] {
-                let pr = pat.pos[r];
+            for &r in &col_rows[k * n..k * n + col_len[k]] {
+                let pr = pos[r];
                 if pr > k {
                     let v = a[r * n + k].abs();
-                    if v > best || (v == best && pr < pat.pos[p]) {
+                    if v > best || (v == best && pr < pos[p]) {
                         best = v;
                         p = r;
                     }
@@ -118,16 +130,16 @@ impl Lu {
                 return Err(k);
             }
             if p != rk {
-                let pp = pat.pos[p];
-                self.piv.swap(k, pp);
-                pat.pos[rk] = pp;
-                pat.pos[p] = k;
+                let pp = pos[p];
+                piv.swap(k, pp);
+                pos[rk] = pp;
+                pos[p] = k;
             }
             // the pivot row is final: its nonzeros right of the diagonal are row k of U, in column
             // order; `ubits` is their set, the fill they bring to each updated row
             let mut len = 0;
             let prow = &a[p * n..(p + 1) * n];
-            for (wi, &word) in pat.bits[p * w..(p + 1) * w].iter().enumerate() {
+            for (wi, &word) in bits[p * w..(p + 1) * w].iter().enumerate() {
                 let mut m = word & above(k, wi);
                 let mut keep = 0;
                 while m != 0 {
@@ -136,24 +148,22 @@ impl Lu {
                     let c = wi * 64 + b as usize;
                     let x = prow[c];
                     if x != 0.0 {
-                        pat.cols[len] = c;
-                        pat.vals[len] = x;
-                        pat.pairs[len] = (c, x);
+                        self.u_col.push(c);
+                        self.u_val.push(x);
+                        pairs[len] = (c, x);
                         len += 1;
                         keep |= 1 << b;
                     }
                 }
-                pat.ubits[wi] = keep;
+                ubits[wi] = keep;
             }
-            let (cols, vals) = (&pat.cols[..len], &pat.vals[..len]);
-            self.u_col.extend_from_slice(cols);
-            self.u_val.extend_from_slice(vals);
             self.u_start[k + 1] = self.u_col.len();
             self.diag[k] = prow[k];
             let d = 1.0 / prow[k];
-            for j in 0..pat.col_len[k] {
-                let r = pat.col_rows[k * n + j];
-                if pat.pos[r] <= k {
+            let upairs = &pairs[..len];
+            for j in 0..col_len[k] {
+                let r = col_rows[k * n + j];
+                if pos[r] <= k {
                     continue;
                 }
                 let row = &mut a[r * n..(r + 1) * n];
@@ -163,18 +173,18 @@ impl Lu {
                 }
                 let l = x * d;
                 row[k] = l;
-                for &(c, u) in &pat.pairs[..len] {
+                for &(c, u) in upairs {
                     row[c] -= l * u;
                 }
-                for wi in 0..w {
-                    let have = &mut pat.bits[r * w + wi];
-                    let mut fill = pat.ubits[wi] & !*have;
+                for (wi, &ub) in ubits.iter().enumerate() {
+                    let have = &mut bits[r * w + wi];
+                    let mut fill = ub & !*have;
                     *have |= fill;
                     while fill != 0 {
                         let c = wi * 64 + fill.trailing_zeros() as usize;
                         fill &= fill - 1;
-                        pat.col_rows[c * n + pat.col_len[c]] = r;
-                        pat.col_len[c] += 1;
+                        col_rows[c * n + col_len[c]] = r;
+                        col_len[c] += 1;
                     }
                 }
             }
@@ -183,25 +193,20 @@ impl Lu {
         self.l_col.clear();
         self.l_val.clear();
         self.l_start[0] = 0;
-        for i in 0..n {
-            let r = self.piv[i];
+        for (i, &r) in piv.iter().enumerate() {
             let row = &a[r * n..(r + 1) * n];
-            let mut len = 0;
-            for (wi, &word) in pat.bits[r * w..(r + 1) * w].iter().enumerate() {
+            for (wi, &word) in bits[r * w..(r + 1) * w].iter().enumerate() {
                 let mut m = word & below(i, wi);
                 while m != 0 {
                     let c = wi * 64 + m.trailing_zeros() as usize;
                     m &= m - 1;
                     let x = row[c];
                     if x != 0.0 {
-                        pat.cols[len] = c;
-                        pat.vals[len] = x;
-                        len += 1;
+                        self.l_col.push(c);
+                        self.l_val.push(x);
                     }
                 }
             }
-            self.l_col.extend_from_slice(&pat.cols[..len]);
-            self.l_val.extend_from_slice(&pat.vals[..len]);
             self.l_start[i + 1] = self.l_col.len();
         }
         Ok(())
@@ -300,11 +305,7 @@ struct Pattern {
     pos: Vec<usize>,
     /// Column set of the current row of U (w words).
     ubits: Vec<u64>,
-    /// The columns and values of the current row of U (or of L), in column order.
-    cols: Vec<usize>,
-    /// See `cols`.
-    vals: Vec<f64>,
-    /// The current row of U as (column, value) pairs, for the updates.
+    /// The current row of U as (column, value) pairs, in column order, for the updates.
     pairs: Vec<(usize, f64)>,
 }
 
@@ -319,8 +320,6 @@ impl Pattern {
         self.pos.clear();
         self.pos.extend(0..n);
         self.ubits.resize(w, 0);
-        self.cols.resize(n, 0);
-        self.vals.resize(n, 0.0);
         self.pairs.resize(n, (0, 0.0));
     }
 }
