@@ -42,3 +42,31 @@ fn restored_state_continues_bit_identically() {
         );
     }
 }
+
+#[test]
+fn a_state_without_the_multipliers_history_is_restored_without_it() {
+    // states saved before session 22 carry no `lambda_prev`: the predictor then starts without a
+    // multiplier history (it keeps the multipliers for the first step), and the state is accepted
+    let (saved, _) = continue_to("falling_stop", None, 0.3, 0.3);
+    assert!(!saved.lambda.is_empty(), "the model has constraint rows");
+    assert_eq!(
+        saved.lambda_prev.len(),
+        saved.lambda.len(),
+        "a history value per row"
+    );
+    let mut json: serde_json::Value = serde_json::to_value(&saved).unwrap();
+    json.as_object_mut().unwrap().remove("lambda_prev").unwrap();
+    let old: State = serde_json::from_value(json).unwrap();
+    assert!(old.lambda_prev.is_empty());
+    let (restored, end) = continue_to("falling_stop", Some(old), 0.3, 1.5);
+    assert_eq!(restored.lambda_prev, vec![0.0; saved.lambda.len()]);
+    assert_eq!(restored.q, saved.q);
+    assert!(end.t >= 1.5 - 1e-12, "continued to {} s", end.t);
+    // a history of the wrong length is refused, not used
+    let mut bad = saved.clone();
+    bad.lambda_prev.push(0.0);
+    let model = common::model("falling_stop");
+    let mut sys = model.build().unwrap();
+    let mut integ = Integrator::new(&mut sys, model.settings.clone()).unwrap();
+    assert!(integ.set_state(bad).is_err());
+}

@@ -1164,6 +1164,7 @@ impl Mechanism {
             h_last,
             v_prev,
             a_prev,
+            lambda_prev,
             topology,
             event_sign,
             stats,
@@ -1180,6 +1181,7 @@ impl Mechanism {
         d.h_last = *h_last;
         d.v_prev.clone_from(v_prev);
         d.a_prev.clone_from(a_prev);
+        d.lambda_prev.clone_from(lambda_prev);
         d.topology.clone_from(topology);
         d.event_sign.clone_from(event_sign);
         d.stats.clone_from(stats);

@@ -94,6 +94,7 @@ impl Integrator {
             h_last: 0.0,
             v_prev: vec![0.0; n],
             a_prev: vec![0.0; n],
+            lambda_prev: vec![0.0; nc],
             topology: p.initial_topology(),
             event_sign: vec![1; ne],
             stats: Stats::default(),
@@ -139,7 +140,11 @@ impl Integrator {
     }
 
     /// Restore a saved state; continuing from it is bit-identical to continuing from the original.
-    pub fn set_state(&mut self, s: State) -> Result<(), MbdError> {
+    pub fn set_state(&mut self, mut s: State) -> Result<(), MbdError> {
+        if s.lambda_prev.is_empty() {
+            // saved before the multipliers' history existed: none (the predictor then keeps them)
+            s.lambda_prev = vec![0.0; s.lambda.len()];
+        }
         let ok = s.q.len() == self.ws.n
             && s.v.len() == self.ws.n
             && s.a.len() == self.ws.n
@@ -147,6 +152,7 @@ impl Integrator {
             && s.v_prev.len() == self.ws.n
             && s.a_prev.len() == self.ws.n
             && s.lambda.len() == self.ws.nc
+            && s.lambda_prev.len() == self.ws.nc
             && s.event_sign.len() == self.ws.g_new.len()
             && s.newton.lu.n == self.ws.nt;
         if !ok {
@@ -414,6 +420,7 @@ impl Integrator {
         self.state.h_last = h;
         self.state.v_prev.copy_from_slice(&self.ws.base.v);
         self.state.a_prev.copy_from_slice(&self.ws.base.a);
+        self.state.lambda_prev.copy_from_slice(&self.ws.base.lambda);
         let s = &mut self.state.stats;
         s.steps += 1;
         s.max_constraint_residual = s.max_constraint_residual.max(self.ws.residual);

@@ -91,7 +91,20 @@ pub(crate) fn try_step<P: MbsProblem>(
         st.q[i] = ws.base.q[i] + h * ws.base.v[i] + h * h * ((0.5 - b) * at0 + b * at1);
         st.v[i] = ws.base.v[i] + h * ((1.0 - g) * at0 + g * at1);
     }
-    st.lambda.copy_from_slice(&ws.base.lambda);
+    // and the multipliers alike, where the row carried a force at both ends of the last step (a row
+    // that was inactive at either keeps its value: zero, or the first one after it engaged)
+    for ((l, &l0), &lp) in st
+        .lambda
+        .iter_mut()
+        .zip(&ws.base.lambda)
+        .zip(&st.lambda_prev)
+    {
+        *l = if l0 != 0.0 && lp != 0.0 {
+            l0 + r * (l0 - lp)
+        } else {
+            l0
+        };
+    }
     st.t = t1;
     if st.newton.valid && (h / st.newton.h).max(st.newton.h / h) > set.jacobian_h_ratio {
         st.newton.valid = false;

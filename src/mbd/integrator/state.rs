@@ -76,6 +76,10 @@ pub struct State {
     pub v_prev: Vec<f64>,
     /// Accelerations at the start of the last accepted step (predictor history), m/s^2, rad/s^2.
     pub a_prev: Vec<f64>,
+    /// Multipliers at the start of the last accepted step (predictor history), N or N m per row
+    /// (empty in a state saved before it existed: no history).
+    #[serde(default)]
+    pub lambda_prev: Vec<f64>,
     /// Active topology.
     pub topology: Topology,
     /// Sign (+1 / -1) of each event function at t (0: not known yet, just after an impact on it).
