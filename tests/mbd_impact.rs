@@ -189,3 +189,34 @@ fn an_inactive_stop_entered_from_the_round_off_level_still_catches_the_body() {
     assert!(lowest > -2e-4, "the ball went {lowest} m below the floor");
     assert!(st.q[1] > 0.0, "the ball is at y = {} m", st.q[1]);
 }
+
+#[test]
+fn the_step_after_a_restart_may_grow_eightfold() {
+    // after the impact the integrator restarts at h_init (1 ms here) without a step history; in free
+    // flight the error estimate is round-off, so the controller may take RADAU5's largest growth,
+    // 8, at once (2 on later steps) instead of coming back in three doublings
+    let model = common::model("falling_stop");
+    let mut sys = model.build().unwrap();
+    let mut integ = Integrator::new(&mut sys, model.settings.clone()).unwrap();
+    let t1 = loop {
+        if let Stop::Event { t, .. } = integ.advance_to(&mut sys, 2.0).unwrap() {
+            break t;
+        }
+    };
+    let h_init = model.settings.h_init;
+    assert!(
+        integ.state().h <= h_init,
+        "restart step {}",
+        integ.state().h
+    );
+    assert!(matches!(
+        integ.advance_to(&mut sys, t1 + h_init).unwrap(),
+        Stop::Reached { .. }
+    ));
+    let h1 = integ.state().h;
+    println!("restart step {h_init} s, proposal after it {h1} s");
+    assert!(
+        (h1 - 8.0 * h_init).abs() < 1e-12,
+        "proposal after the restart step {h1} s"
+    );
+}

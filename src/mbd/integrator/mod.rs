@@ -58,6 +58,18 @@ impl Clone for Integrator {
     }
 }
 
+/// Largest growth of the step size from one accepted step to the next (the error controller
+/// proposes 0.9 err^(-1/3) times the step).
+const GROWTH_MAX: f64 = 2.0;
+
+/// Largest growth after the first step of a restart (an event, or the start), which is at most
+/// `h_init` whatever the step before the event was: RADAU5's bound for every step (Hairer & Wanner,
+/// Solving ODEs II, IV.8: 0.2 <= h_new / h_old <= 8). With 2, the steps came back from the 1 us
+/// restart step of the breaker in three or four sizes, each a rebuild of the Newton matrix.
+/// Measured on the 1.2 Ii trip (`examples/trip_profile.rs`, the 800 doSteps after the release):
+/// flexible 651 builds instead of 672, 0.991 x the instructions; rigid 464 instead of 539, 0.940 x.
+const RESTART_GROWTH_MAX: f64 = 8.0;
+
 /// Penetration of an inactive stop, in units of `Settings::atol_q`, that counts as a missed crossing
 /// (below it the gap of a stop just let go is round-off).
 const PENETRATION_ATOL: f64 = 10.0;
@@ -355,7 +367,13 @@ impl Integrator {
                 continue;
             }
             if self.settings.error_control {
-                let mut fac = (0.9 * err.max(1e-10).powf(-1.0 / 3.0)).clamp(0.2, 2.0);
+                // (h_last is still that of the step before this one: 0 on a restart's first step)
+                let growth = if self.state.h_last == 0.0 {
+                    RESTART_GROWTH_MAX
+                } else {
+                    GROWTH_MAX
+                };
+                let mut fac = (0.9 * err.max(1e-10).powf(-1.0 / 3.0)).clamp(0.2, growth);
                 if (1.0..1.2).contains(&fac) {
                     fac = 1.0; // hysteresis: small increases are not worth a step-size change
                 }
