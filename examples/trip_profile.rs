@@ -1,8 +1,10 @@
 //! The reproducer behind the instruction counts of `docs/mbd-benchmarks.md`: the 1.2 Ii magnetic trip
 //! of the default breaker, stepped at 10 us from t = 0 until the mechanism leaves its static
 //! equilibrium (the setup of `benches/dostep.rs`), then 800 doSteps of 10 us (8 ms of the opening).
-//! It prints the integrator's counts over the 800 doSteps and their wall times (orientation only: the
-//! wall times of a shared machine are noisy).
+//! It prints the integrator's counts over the 800 doSteps, a digest of the final state (FNV-1a over
+//! `Simulation::serialize`: a change that is meant to leave the results bit-identical must leave it
+//! unchanged) and the doSteps' wall times (orientation only: the wall times of a shared machine are
+//! noisy).
 //!
 //! ```text
 //! cargo build --release --example trip_profile
@@ -149,6 +151,15 @@ fn run() -> Result<(), String> {
         end.jacobian_evaluations - base.jacobian_evaluations,
         end.events - base.events
     );
+    // FNV-1a over the serialized state after the 800 doSteps (the FMU state's bytes): equal digests
+    // mean a change left every bit of the trip as it was
+    let digest = s
+        .serialize()
+        .iter()
+        .fold(0xcbf2_9ce4_8422_2325_u64, |h, &b| {
+            (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+        });
+    println!("  digest of the final state {digest:016x}");
     let mut walls: Vec<f64> = rows.iter().map(|r| r.wall).collect();
     walls.sort_by(f64::total_cmp);
     let mean = walls.iter().sum::<f64>() / walls.len() as f64;
