@@ -372,8 +372,20 @@ impl Simulation {
     /// Sets the first time derivative of the input current for the next step.
     ///
     /// # Errors
-    /// [`CosimError`] for a reference other than `current`, an order other than 1, a non-finite value.
+    /// [`CosimError`] for a reference other than `current`, an order other than 1, a non-finite value
+    /// ([`Simulation::check_input_derivative`]); nothing changes then.
     pub fn set_input_derivative(&mut self, vr: u32, order: i32, x: f64) -> Result<(), CosimError> {
+        Self::check_input_derivative(vr, order, x)?;
+        self.breaker.state.current_derivative = x;
+        Ok(())
+    }
+
+    /// Whether [`Simulation::set_input_derivative`] accepts (`vr`, `order`, `x`), without setting
+    /// anything: a caller that sets several derivatives all or nothing checks them all first.
+    ///
+    /// # Errors
+    /// [`CosimError`] for a reference other than `current`, an order other than 1, a non-finite value.
+    pub fn check_input_derivative(vr: u32, order: i32, x: f64) -> Result<(), CosimError> {
         if vr != VR_CURRENT {
             return Err(CosimError::Unsupported(format!(
                 "value reference {vr} is not a Real input; only 'current' (1) takes derivatives"
@@ -391,7 +403,6 @@ impl Simulation {
                 expected: "a finite derivative in A/s".into(),
             });
         }
-        self.breaker.state.current_derivative = x;
         Ok(())
     }
 

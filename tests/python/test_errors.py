@@ -72,6 +72,25 @@ def test_nan_current_is_rejected_and_the_value_is_kept(make_slave, vrs):
     f.doStep(0.0, 1.0)
 
 
+def test_a_bad_input_derivative_sets_none_of_the_call(make_slave, vrs):
+    # all or nothing: the good first entry is not applied either (the serialized state, which holds
+    # the input derivative, is the same bytes before and after the refused call); reset recovers
+    s = make_slave()
+    cur = vrs["current"]
+    for orders, values, words in (([1, 2], [5e6, 0.0], "order 2"), ([1, 1], [5e6, math.inf], "finite derivative")):
+        f = initialized(s, vrs)
+        f.setRealInputDerivatives([cur], [1], [1e6])
+        before = f.serializeFMUstate(f.getFMUstate())
+        expect_error(s, lambda: f.setRealInputDerivatives([cur, cur], orders, values), words)
+        assert f.serializeFMUstate(f.getFMUstate()) == before
+        f.reset()
+    f = initialized(s, vrs)
+    f.setReal([cur], [0.0])
+    f.setRealInputDerivatives([cur, cur], [1, 1], [5e6, 2e6])  # the last one wins, as set in turn
+    f.doStep(0.0, 1e-3)
+    assert f.getReal([vrs["i2t"]])[0] == pytest.approx(2e6**2 * 1e-9 / 3, rel=1e-12)
+
+
 def test_fixed_parameter_after_initialization_and_outputs_are_not_settable(make_slave, vrs):
     s = make_slave()
     f = initialized(s, vrs)

@@ -1,7 +1,7 @@
 //! The Co-Simulation functions: input derivatives, doStep, cancel and the status queries.
 
 use crate::breaker::Event;
-use crate::cosim::{CosimError, Phase};
+use crate::cosim::{CosimError, Phase, Simulation};
 use crate::fmi2::boundary::{FmiError, slice, with_instance, write};
 use crate::fmi2::instance::{Category, Instance};
 use crate::fmi2::states::{State, mask};
@@ -23,11 +23,15 @@ pub extern "C" fn fmi2SetRealInputDerivatives(
             let vrs = slice(vr, n, "vr")?;
             let orders = slice(order, n, "order")?;
             let xs = slice(value, n, "value")?;
-            let mut trial = inst.sim.clone();
+            // all or nothing: every entry is checked before the first is set (a check, not a trial
+            // on a clone of the whole simulation, which cost more than a 10 us doStep in the tail
+            // of the 20 kA scenario)
             for k in 0..n {
-                trial.set_input_derivative(vrs[k], orders[k], xs[k])?;
+                Simulation::check_input_derivative(vrs[k], orders[k], xs[k])?;
             }
-            inst.sim = trial;
+            for k in 0..n {
+                inst.sim.set_input_derivative(vrs[k], orders[k], xs[k])?;
+            }
             Ok(fmi2Status::fmi2OK)
         },
     )
