@@ -1,7 +1,9 @@
 """A FlexTrip instance through fmpy's FMU2Slave, addressed by variable names.
 
-`Breaker.step` calls fmi2DoStep through the raw ctypes function (fmpy's status check is repeated here)
-so that the time inside the FMU can be measured around exactly that call (`timing=True`)."""
+`Breaker.step` calls fmi2SetReal, fmi2SetRealInputDerivatives and fmi2DoStep, and `Breaker.get` and
+`Breaker.get_bool` call fmi2GetReal and fmi2GetBoolean, through the raw ctypes functions (fmpy's status
+check is repeated here), so that the time inside the FMU can be measured around exactly those calls
+(`timing=True`)."""
 from __future__ import annotations
 
 import pathlib
@@ -15,8 +17,12 @@ from fmpy.fmi2 import (
     fmi2CallbackAllocateMemoryTYPE,
     fmi2CallbackFreeMemoryTYPE,
     fmi2CallbackFunctions,
+    fmi2Boolean,
     fmi2CallbackLoggerTYPE,
+    fmi2Integer,
+    fmi2Real,
     fmi2True,
+    fmi2ValueReference,
     fmi2Warning,
 )
 from fmpy.fmi1 import FMICallException
@@ -59,7 +65,9 @@ class Breaker:
     """One initialized instance: `step` sets the current (and its slope, when given) and advances.
 
     `log=True` records every log message as (status, category, text) in `messages` (all categories on);
-    `timing=True` appends the wall time of each fmi2DoStep call, s, to `dostep_times`."""
+    `timing=True` appends the wall time of each fmi2DoStep call, s, to `dostep_times`, that of the input
+    calls of each `step` (fmi2SetReal and fmi2SetRealInputDerivatives) to `input_times`, and that of each
+    fmi2GetReal or fmi2GetBoolean of `get` and `get_bool` to `output_times`."""
 
     def __init__(self, pkg: Package, name: str, params: dict, start: float, stop: float | None,
                  log: bool = False, timing: bool = False):
@@ -88,8 +96,19 @@ class Breaker:
         self.t = start
         self.timing = timing
         self.dostep_times: list[float] = []
-        self._do_step = self.f._functions["fmi2DoStep"]
+        self.input_times: list[float] = []
+        self.output_times: list[float] = []
+        fn = self.f._functions
+        self._do_step = fn["fmi2DoStep"]
+        self._set_real = fn["fmi2SetReal"]
+        self._set_derivatives = fn["fmi2SetRealInputDerivatives"]
+        self._get_real = fn["fmi2GetReal"]
+        self._get_boolean = fn["fmi2GetBoolean"]
         self._vr_current = self.vr["current"]
+        self._current_ref = (fmi2ValueReference * 1)(self._vr_current)
+        self._order_one = (fmi2Integer * 1)(1)
+        self._value = (fmi2Real * 1)()
+        self._slope = (fmi2Real * 1)()
 
     def _recording_callbacks(self):
         def logger(env, instance, status, category, message):
@@ -124,25 +143,53 @@ class Breaker:
 
     def step(self, current: float, h: float, slope: float | None = None) -> None:
         """Current `current` A at the step start, `slope` A/s inside the step (None: not set), step h s."""
-        self.f.setReal([self._vr_current], [current])
-        if slope is not None:
-            self.f.setRealInputDerivatives([self._vr_current], [1], [slope])
+        c = self.f.component
+        self._value[0] = current
         a = time.perf_counter()
-        status = self._do_step(self.f.component, self.t, h, fmi2True)
+        status = self._set_real(c, self._current_ref, 1, self._value)
+        if status <= fmi2Warning and slope is not None:
+            self._slope[0] = slope
+            status2 = self._set_derivatives(c, self._current_ref, 1, self._order_one, self._slope)
+        else:
+            status2 = 0
         b = time.perf_counter()
         if status > fmi2Warning:
-            from fmpy.fmi1 import FMICallException
-
+            raise FMICallException(function="fmi2SetReal", status=status)
+        if status2 > fmi2Warning:
+            raise FMICallException(function="fmi2SetRealInputDerivatives", status=status2)
+        a2 = time.perf_counter()
+        status = self._do_step(c, self.t, h, fmi2True)
+        b2 = time.perf_counter()
+        if status > fmi2Warning:
             raise FMICallException(function="fmi2DoStep", status=status)
         if self.timing:
-            self.dostep_times.append(b - a)
+            self.input_times.append(b - a)
+            self.dostep_times.append(b2 - a2)
         self.t += h
 
     def get(self, *names: str) -> list[float]:
-        return self.f.getReal([self._ref(n) for n in names])
+        refs = (fmi2ValueReference * len(names))(*(self._ref(n) for n in names))
+        out = (fmi2Real * len(names))()
+        a = time.perf_counter()
+        status = self._get_real(self.f.component, refs, len(names), out)
+        b = time.perf_counter()
+        if status > fmi2Warning:
+            raise FMICallException(function="fmi2GetReal", status=status)
+        if self.timing:
+            self.output_times.append(b - a)
+        return list(out)
 
     def get_bool(self, name: str) -> bool:
-        return bool(self.f.getBoolean([self._ref(name)])[0])
+        refs = (fmi2ValueReference * 1)(self._ref(name))
+        out = (fmi2Boolean * 1)()
+        a = time.perf_counter()
+        status = self._get_boolean(self.f.component, refs, 1, out)
+        b = time.perf_counter()
+        if status > fmi2Warning:
+            raise FMICallException(function="fmi2GetBoolean", status=status)
+        if self.timing:
+            self.output_times.append(b - a)
+        return bool(out[0])
 
     def get_int(self, name: str) -> int:
         return int(self.f.getInteger([self._ref(name)])[0])
