@@ -640,7 +640,9 @@ pub struct Mechanism {
     sys: System,
     integ: Integrator,
     ix: Parts,
-    loads: Loads,
+    /// The load model: fixed once the mechanism is built, so copies share it (its Lorentz tables
+    /// took a copy of the breaker about 2 us).
+    loads: std::sync::Arc<Loads>,
     /// The variable state.
     pub st: MechState,
     /// Closed position of K, m.
@@ -898,7 +900,7 @@ impl Mechanism {
             sys,
             integ,
             ix,
-            loads,
+            loads: std::sync::Arc::new(loads),
             st: MechState {
                 mode: Mode::Static,
                 t_offset: 0.0,
@@ -1119,6 +1121,11 @@ impl Mechanism {
         let mut s = self.st.clone();
         s.integrator = Some(self.integ.state().clone());
         s
+    }
+
+    /// Takes over the integrator's workspaces of `other` ([`Integrator::adopt_workspace`]).
+    pub fn adopt_workspace(&mut self, other: &mut Mechanism) {
+        self.integ.adopt_workspace(&mut other.integ);
     }
 
     /// Restores a state taken by [`Mechanism::snapshot`] of a mechanism built the same way.

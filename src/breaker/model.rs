@@ -442,6 +442,11 @@ impl Breaker {
         &self.calibration
     }
 
+    /// Takes over the mechanism's workspaces of `other` ([`Mechanism::adopt_workspace`]).
+    pub fn adopt_workspace(&mut self, other: &mut Breaker) {
+        self.mech.adopt_workspace(&mut other.mech);
+    }
+
     /// The mechanism (read-only).
     #[must_use]
     pub fn mechanism(&self) -> &Mechanism {

@@ -151,6 +151,10 @@ pub struct Simulation {
     breaker: Breaker,
     /// `params` changed since `breaker` was built.
     dirty: bool,
+    /// The breaker as last built, before any step, with the parameters it was built from: a build
+    /// from the same parameters is a copy of it (a build is deterministic, and takes some 0.3 s:
+    /// the calibration, the settled start state and the thermal release point). Shared by copies.
+    built: Option<Arc<Built>>,
     /// The phase of the instance.
     phase: Phase,
     /// Current time, s.
@@ -161,6 +165,32 @@ pub struct Simulation {
     terminated: bool,
     /// Time up to which the last doStep succeeded, s.
     last_successful_time: f64,
+}
+
+/// A freshly built breaker and the bits of the parameter values it was built from (table order).
+/// The breaker sits behind a lock: it is only ever copied, but its scratch buffers are `RefCell`s,
+/// and copies of a simulation that share it may live on other threads.
+#[derive(Debug)]
+struct Built {
+    params: Vec<u64>,
+    breaker: std::sync::Mutex<Breaker>,
+}
+
+impl Built {
+    fn new(params: Vec<u64>, breaker: Breaker) -> Arc<Self> {
+        Arc::new(Self {
+            params,
+            breaker: std::sync::Mutex::new(breaker),
+        })
+    }
+
+    /// A copy of the breaker, if it was built from `params` (and no copy panicked).
+    fn copy_for(&self, params: &[u64]) -> Option<Breaker> {
+        if self.params != params {
+            return None;
+        }
+        self.breaker.lock().ok().map(|b| b.clone())
+    }
 }
 
 /// Relative tolerance on comparing communication points with the internal time.
@@ -174,17 +204,20 @@ impl Simulation {
     pub fn new(model: Arc<ModelFile>) -> Result<Self, CosimError> {
         let params = Params::default();
         let breaker = Breaker::new(params.clone(), &model).map_err(CosimError::Build)?;
-        Ok(Self {
+        let mut me = Self {
             model,
             params,
-            breaker,
+            breaker: breaker.clone(),
             dirty: false,
+            built: None,
             phase: Phase::Instantiated,
             time: 0.0,
             stop_time: None,
             terminated: false,
             last_successful_time: 0.0,
-        })
+        };
+        me.built = Some(Built::new(me.parameter_bits(), breaker));
+        Ok(me)
     }
 
     /// The mechanism model.
@@ -232,6 +265,12 @@ impl Simulation {
         }
     }
 
+    /// Takes over the integrator's workspaces of `other`, which is about to be replaced by this copy
+    /// (fmi2SetFMUstate): the copy then does not allocate its own at its first step.
+    pub fn adopt_workspace(&mut self, other: &mut Simulation) {
+        self.breaker.adopt_workspace(&mut other.breaker);
+    }
+
     /// The model (read-only).
     #[must_use]
     pub fn breaker(&self) -> &Breaker {
@@ -262,8 +301,17 @@ impl Simulation {
     /// [`CosimError::Build`] when the parameters do not give a valid model.
     pub fn rebuild_if_dirty(&mut self) -> Result<(), CosimError> {
         if self.dirty {
-            let mut b =
-                Breaker::new(self.params.clone(), &self.model).map_err(CosimError::Build)?;
+            let key = self.parameter_bits();
+            let copy = self.built.as_ref().and_then(|built| built.copy_for(&key));
+            let mut b = match copy {
+                Some(b) => b,
+                None => {
+                    let b = Breaker::new(self.params.clone(), &self.model)
+                        .map_err(CosimError::Build)?;
+                    self.built = Some(Built::new(key, b.clone()));
+                    b
+                }
+            };
             // the inputs set before the build (the current, and its slope for the first step) carry over
             b.state.current = self.breaker.state.current;
             b.state.current_derivative = self.breaker.state.current_derivative;
@@ -508,6 +556,14 @@ impl Simulation {
     pub fn reset(&mut self) -> Result<(), CosimError> {
         *self = Self::new(self.model.clone())?;
         Ok(())
+    }
+
+    /// The bits of [`Simulation::parameter_values`]: equal bits, the same build.
+    fn parameter_bits(&self) -> Vec<u64> {
+        self.parameter_values()
+            .iter()
+            .map(|x| x.to_bits())
+            .collect()
     }
 
     /// All parameter values in table order (for serialization).

@@ -16,9 +16,9 @@
 //! checked against the rebuilt mechanism's dimensions.
 
 use super::{CosimError, Phase, Simulation};
-use crate::breaker::TripCause;
 use crate::breaker::mechanism::MechState;
 use crate::breaker::variables::{Access, VARIABLES};
+use crate::breaker::{Params, TripCause};
 use crate::physics::arc::ArcPhase;
 use crate::physics::thermal::NODES;
 use sha2::{Digest, Sha256};
@@ -210,7 +210,13 @@ impl Simulation {
             bytes: payload,
             at: 0,
         };
-        let mut sim = Simulation::new(self.model.clone())?;
+        // this instance back at instantiation with default parameters, then the state's: the build
+        // is a copy of this instance's last one when the parameters are the same (a new build from
+        // scratch otherwise); everything the build does not give is read below
+        let mut sim = self.clone();
+        sim.phase = Phase::Instantiated;
+        sim.params = Params::default();
+        sim.dirty = true;
         for var in VARIABLES {
             if let Access::Param { .. } = var.access {
                 let x = r.f64()?;
@@ -307,6 +313,66 @@ mod tests {
         s.set_real(1, 400.0).unwrap();
         s.do_step(0.0, 10.0).unwrap();
         s
+    }
+
+    /// `n` doSteps of 10 us of a 20 kA (peak) 50 Hz sine from `s`'s time, with its slope.
+    fn sine_steps(s: &mut Simulation, n: usize) {
+        let w = 2.0 * std::f64::consts::PI * 50.0;
+        for _ in 0..n {
+            let t = s.time;
+            s.set_real(1, 2e4 * (w * t).sin()).unwrap();
+            s.set_input_derivative(1, 1, 2e4 * w * (w * t).cos())
+                .unwrap();
+            s.do_step(t, 1e-5).unwrap();
+        }
+    }
+
+    fn initialized(thermal_setting: Option<f64>) -> Simulation {
+        let mut s = Simulation::new(crate::cosim::load_model(None).unwrap().0).unwrap();
+        s.setup_experiment(0.0, None).unwrap();
+        if let Some(x) = thermal_setting {
+            s.set_real(1002, x).unwrap();
+        }
+        s.exit_initialization().unwrap();
+        s
+    }
+
+    #[test]
+    fn a_state_deserialized_into_another_instance_continues_bit_identically() {
+        use crate::breaker::mechanism::Mode;
+        // saved 3 ms into a 20 kA fault: released, the arm blown open and moving
+        let mut a = initialized(None);
+        sine_steps(&mut a, 300);
+        assert_eq!(a.breaker().mechanism().st.mode, Mode::Dynamic);
+        let bytes = a.serialize();
+        // into an instance of the same parameters whose own mechanism tripped and came to rest
+        // (the deserialized one is a copy of its build: nothing of its run may leak through), and
+        // into one of other parameters (a build from scratch)
+        let mut other = initialized(None);
+        sine_steps(&mut other, 1000); // to the current zero at 10 ms
+        let mut k = 0;
+        while other.breaker().mechanism().st.mode != Mode::Rest && k < 5000 {
+            let t = other.time;
+            other.set_real(1, 0.0).unwrap();
+            other.set_input_derivative(1, 1, 0.0).unwrap();
+            other.do_step(t, 1e-5).unwrap();
+            k += 1;
+        }
+        assert_eq!(
+            other.breaker().mechanism().st.mode,
+            Mode::Rest,
+            "at {} s",
+            other.time
+        );
+        let mut b = other.deserialize(&bytes).unwrap();
+        let mut c = initialized(Some(0.8)).deserialize(&bytes).unwrap();
+        assert_eq!(b.serialize(), bytes);
+        assert_eq!(c.serialize(), bytes);
+        for s in [&mut a, &mut b, &mut c] {
+            sine_steps(s, 200);
+        }
+        assert_eq!(b.serialize(), a.serialize());
+        assert_eq!(c.serialize(), a.serialize());
     }
 
     #[test]

@@ -95,6 +95,7 @@ impl Marker {
     /// Column `j` of the map from the body's modal velocity q_dot_j to the marker's frozen-rigid
     /// local velocity (x, y, theta): (A Phi_t,j - S w Phi_r,j, Phi_r,j), at state `s`.
     #[must_use]
+    #[inline]
     pub fn modal_column(&self, s: &MarkerState, j: usize) -> [f64; 3] {
         let Some(f) = &self.flex else {
             return [0.0; 3];

@@ -102,6 +102,7 @@ pub fn relative_angle_value(si: &MarkerState, sj: &MarkerState, offset: f64) -> 
 /// [`body_axis_projection`] for the unit axis `a` = (cos(phi_i + beta), sin(phi_i + beta)) already
 /// evaluated.
 #[must_use]
+#[inline]
 pub fn projection_on_axis(si: &MarkerState, sj: &MarkerState, a: Vec2, offset: f64) -> Local {
     let ap = perp(a);
     let d = sj.r - si.r;

@@ -30,8 +30,10 @@ pub struct FlexPart {
     /// Body index in [`System::bodies`].
     pub body: usize,
     /// The reduced body (read it freely; replacing it by one with another mode count would not fit
-    /// the system's coordinates and buffers).
-    pub reduced: ReducedBody,
+    /// the system's coordinates and buffers). Shared between copies of the system: it does not
+    /// change once the body is added, and copying its matrices and node shapes took about 2 us per
+    /// body, a third of a copy of the breaker (an FMU state).
+    pub reduced: std::sync::Arc<ReducedBody>,
     /// Whether the geometric stiffness is applied.
     pub geometric_stiffening: bool,
     /// Constant axial forces of the body's preload cases, N (missing ones are zero).
@@ -256,7 +258,7 @@ impl System {
         let body = self.bodies.len() - 1;
         self.flex.push(FlexPart {
             body,
-            reduced,
+            reduced: std::sync::Arc::new(reduced),
             geometric_stiffening,
             preload_forces,
             beam: None,

@@ -66,7 +66,8 @@ pub extern "C" fn fmi2GetFMUstate(c: fmi2Component, s: *mut fmi2FMUstate) -> fmi
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2SetFMUstate(c: fmi2Component, s: fmi2FMUstate) -> fmi2Status {
     with_instance(c, "fmi2SetFMUstate", mask::SET_FMU_STATE, |inst| {
-        let sim = read(inst, s)?.as_ref().clone();
+        let mut sim = read(inst, s)?.as_ref().clone();
+        sim.adopt_workspace(&mut inst.sim);
         inst.state = state_of(&sim);
         inst.sim = sim;
         Ok(fmi2Status::fmi2OK)

@@ -47,13 +47,14 @@ pub struct Integrator {
 }
 
 /// A copy carries the settings and the complete [`State`] (continuing from it is bit-identical); the
-/// workspaces are fresh, since nothing in them survives a step.
+/// workspaces are allocated by its first step, since nothing in them survives a step (a copy that is
+/// only kept, an FMU state, never allocates them).
 impl Clone for Integrator {
     fn clone(&self) -> Self {
         Self {
             settings: self.settings.clone(),
             state: self.state.clone(),
-            ws: Work::new(self.ws.n, self.ws.nc, self.ws.g_base.len()),
+            ws: Work::empty(self.ws.n, self.ws.nc, self.ws.ne),
         }
     }
 }
@@ -145,6 +146,16 @@ impl Integrator {
         Ok(me)
     }
 
+    /// Takes over the workspaces of `other` when they are allocated and of this problem's size, and
+    /// leaves `other` the unallocated ones of this integrator (nothing in them survives a step:
+    /// a copy restored over a stepped integrator then does not allocate its own).
+    pub fn adopt_workspace(&mut self, other: &mut Integrator) {
+        let (a, b) = (&self.ws, &other.ws);
+        if !a.is_allocated() && b.is_allocated() && (a.n, a.nc, a.ne) == (b.n, b.nc, b.ne) {
+            std::mem::swap(&mut self.ws, &mut other.ws);
+        }
+    }
+
     /// The complete state (clone it to save, serialize it with serde).
     #[must_use]
     pub fn state(&self) -> &State {
@@ -165,7 +176,7 @@ impl Integrator {
             && s.a_prev.len() == self.ws.n
             && s.lambda.len() == self.ws.nc
             && s.lambda_prev.len() == self.ws.nc
-            && s.event_sign.len() == self.ws.g_new.len()
+            && s.event_sign.len() == self.ws.ne
             && s.newton.lu.n == self.ws.nt;
         if !ok {
             return Err(MbdError::StateMismatch {
@@ -313,6 +324,7 @@ impl Integrator {
 
     /// Advance with internal adaptive steps until `t_end` (s) is reached exactly or an event occurs.
     pub fn advance_to<P: MbsProblem>(&mut self, p: &mut P, t_end: f64) -> Result<Stop, MbdError> {
+        self.ws.ensure();
         loop {
             let t = self.state.t;
             let remaining = t_end - t;

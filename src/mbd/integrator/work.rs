@@ -56,11 +56,16 @@ impl Snapshot {
     }
 }
 
-/// Preallocated buffers.
+/// Preallocated buffers: allocated by [`Work::new`], or left empty by [`Work::empty`] (a copy of an
+/// integrator, e.g. a saved FMU state, that may never step) until [`Work::ensure`] allocates them.
 pub(crate) struct Work {
     pub n: usize,
     pub nc: usize,
     pub nt: usize,
+    /// Event functions.
+    pub ne: usize,
+    /// Whether the buffers are allocated (false from [`Work::empty`] until [`Work::ensure`]).
+    allocated: bool,
     pub mass: Vec<f64>,
     pub k: Vec<f64>,
     pub c: Vec<f64>,
@@ -93,6 +98,8 @@ impl Work {
             n,
             nc,
             nt,
+            ne,
+            allocated: true,
             mass: z(n * n),
             k: z(n * n),
             c: z(n * n),
@@ -111,6 +118,51 @@ impl Work {
             g_step: z(ne),
             triggered: vec![false; ne],
             residual: 0.0,
+        }
+    }
+
+    /// The workspace of an n-coordinate, nc-row, ne-event problem with no buffer allocated yet
+    /// ([`Work::ensure`] allocates them): building and zeroing the dense ones took a copy of the
+    /// breaker's integrator about 7 us, most of an FMU state's copy that is never stepped.
+    pub fn empty(n: usize, nc: usize, ne: usize) -> Self {
+        let none = || Snapshot::new(0, 0);
+        Self {
+            n,
+            nc,
+            nt: n + nc,
+            ne,
+            allocated: false,
+            mass: Vec::new(),
+            k: Vec::new(),
+            c: Vec::new(),
+            f: Vec::new(),
+            ce: ConstraintEval::new(0, 0),
+            mat: Vec::new(),
+            rhs: Vec::new(),
+            tmp: Vec::new(),
+            lu: Lu::new(0),
+            base: none(),
+            step_end: none(),
+            cross: none(),
+            best: none(),
+            g_base: Vec::new(),
+            g_new: Vec::new(),
+            g_step: Vec::new(),
+            triggered: Vec::new(),
+            residual: 0.0,
+        }
+    }
+
+    /// Whether the buffers are allocated.
+    pub fn is_allocated(&self) -> bool {
+        self.allocated
+    }
+
+    /// Allocates the buffers of a workspace made by [`Work::empty`] (nothing for one made by
+    /// [`Work::new`]).
+    pub fn ensure(&mut self) {
+        if !self.allocated {
+            *self = Self::new(self.n, self.nc, self.ne);
         }
     }
 }
