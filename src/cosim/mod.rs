@@ -202,22 +202,33 @@ impl Simulation {
     /// # Errors
     /// [`CosimError::Build`] when the model does not give a valid breaker with the default parameters.
     pub fn new(model: Arc<ModelFile>) -> Result<Self, CosimError> {
+        Self::with_defaults(model, None)
+    }
+
+    /// A new instance of `model` with default parameters at t = 0, its breaker a copy of `built`'s
+    /// when that was built from the default parameters (built from scratch otherwise).
+    fn with_defaults(model: Arc<ModelFile>, built: Option<Arc<Built>>) -> Result<Self, CosimError> {
         let params = Params::default();
-        let breaker = Breaker::new(params.clone(), &model).map_err(CosimError::Build)?;
-        let mut me = Self {
+        let key = parameter_bits(&params);
+        let (breaker, built) = match built.as_ref().and_then(|b| b.copy_for(&key)) {
+            Some(b) => (b, built),
+            None => {
+                let b = Breaker::new(params.clone(), &model).map_err(CosimError::Build)?;
+                (b.clone(), Some(Built::new(key, b)))
+            }
+        };
+        Ok(Self {
             model,
             params,
-            breaker: breaker.clone(),
+            breaker,
             dirty: false,
-            built: None,
+            built,
             phase: Phase::Instantiated,
             time: 0.0,
             stop_time: None,
             terminated: false,
             last_successful_time: 0.0,
-        };
-        me.built = Some(Built::new(me.parameter_bits(), breaker));
-        Ok(me)
+        })
     }
 
     /// The mechanism model.
@@ -554,28 +565,38 @@ impl Simulation {
     /// # Errors
     /// [`CosimError::Build`] never for a model that instantiated (the defaults built then).
     pub fn reset(&mut self) -> Result<(), CosimError> {
-        *self = Self::new(self.model.clone())?;
+        *self = Self::with_defaults(self.model.clone(), self.built.clone())?;
         Ok(())
     }
 
     /// The bits of [`Simulation::parameter_values`]: equal bits, the same build.
     fn parameter_bits(&self) -> Vec<u64> {
-        self.parameter_values()
-            .iter()
-            .map(|x| x.to_bits())
-            .collect()
+        parameter_bits(&self.params)
     }
 
     /// All parameter values in table order (for serialization).
     fn parameter_values(&self) -> Vec<f64> {
-        VARIABLES
-            .iter()
-            .filter_map(|v| match v.access {
-                Access::Param { get, .. } => Some(get(&self.params)),
-                _ => None,
-            })
-            .collect()
+        parameter_values(&self.params)
     }
+}
+
+/// The parameter values of `params` in table order.
+fn parameter_values(params: &Params) -> Vec<f64> {
+    VARIABLES
+        .iter()
+        .filter_map(|v| match v.access {
+            Access::Param { get, .. } => Some(get(params)),
+            _ => None,
+        })
+        .collect()
+}
+
+/// The bits of [`parameter_values`].
+fn parameter_bits(params: &Params) -> Vec<u64> {
+    parameter_values(params)
+        .iter()
+        .map(|x| x.to_bits())
+        .collect()
 }
 
 #[cfg(test)]
@@ -584,6 +605,38 @@ mod tests {
 
     fn sim() -> Simulation {
         Simulation::new(load_model(None).unwrap().0).unwrap()
+    }
+
+    /// Initialized at `thermal_setting` (None: the default) and 10 s at 400 A.
+    fn run(s: &mut Simulation, thermal_setting: Option<f64>) {
+        s.setup_experiment(0.0, None).unwrap();
+        if let Some(x) = thermal_setting {
+            s.set_real(1002, x).unwrap();
+        }
+        s.exit_initialization().unwrap();
+        s.set_real(1, 400.0).unwrap();
+        s.do_step(0.0, 10.0).unwrap();
+    }
+
+    #[test]
+    fn a_reset_instance_is_a_new_one_bit_for_bit() {
+        // reset after a run at the default parameters (the breaker a copy of the kept build) and
+        // after one at another setting (a new build of the defaults): the serialized state of a new
+        // instance, and the same run afterwards
+        let mut fresh = sim();
+        let mut a = sim();
+        run(&mut a, None);
+        a.reset().unwrap();
+        let mut b = sim();
+        run(&mut b, Some(0.8));
+        b.reset().unwrap();
+        assert_eq!(a.serialize(), fresh.serialize());
+        assert_eq!(b.serialize(), fresh.serialize());
+        for s in [&mut fresh, &mut a, &mut b] {
+            run(s, None);
+        }
+        assert_eq!(a.serialize(), fresh.serialize());
+        assert_eq!(b.serialize(), fresh.serialize());
     }
 
     #[test]
