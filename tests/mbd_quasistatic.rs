@@ -9,7 +9,7 @@
 
 mod common;
 
-use flextrip::mbd::{EventSource, Integrator, Settings, State, Stop, System};
+use flextrip::mbd::{Coefficients, EventSource, Integrator, Settings, State, Stop, System};
 
 /// Model constants (see the model file): push ramp c_F (N/s), return spring k_r (N/m) and damping c
 /// (N s/m), friction coefficient, latch travel to release d (m), cradle spring k_s (N m/rad) and
@@ -103,14 +103,30 @@ fn creep_takes_large_steps_release_is_quasi_static_and_the_swing_is_resolved() {
     let at_release: State = integ.state().clone();
     let (theta_r, omega_r) = (at_release.q[THETA], at_release.v[THETA]);
     // The located step ends just past the face end, and the implicit step already applies the free
-    // end-of-step forces over its length: the cradle leaves with the angular speed a_free * O(h) of
-    // a ~1 us step instead of at rest (the face extent is evaluated from the state, not switched as
-    // part of the topology). Bound it: less than the free acceleration P/J over 2 us.
-    println!("angular speed at the release {omega_r:e} rad/s");
-    assert!(
-        omega_r.abs() < P / J * 2e-6,
-        "release speed {omega_r} rad/s"
-    );
+    // end-of-step forces over its length: the cradle leaves with the angular speed a_free h of that
+    // step instead of at rest (the face extent is evaluated from the state, not switched as part of
+    // the topology). The error control accepts the step while its error estimate c h^3 |jerk|, with
+    // the jerk a_free / h of the acceleration's jump, stays within sqrt(n) times the angle's weight w
+    // (the estimate is the RMS over the n coordinates, and only the angle's is large), so
+    // h <= sqrt(sqrt(n) w / (c a_free)) and the speed is at most sqrt(sqrt(n) w a_free / c). The
+    // weight: the engine's (`Settings::scaled_angles`), atol_q / L + rtol for the cradle of radius L
+    // (its tip marker), or atol_q + rtol |theta| near the release angle. Measured: 0.22 rad/s
+    // against a bound of 1.09 rad/s (4.4 mm/s at the tip, against the 3 m/s of the impact); with
+    // `scaled_angles = false` 0.030 rad/s against 0.035 rad/s.
+    let set = &model.settings;
+    let w_angle = |theta: f64| {
+        if set.scaled_angles {
+            set.atol_q / L + set.rtol
+        } else {
+            set.atol_q + set.rtol * theta.abs()
+        }
+    };
+    let co = Coefficients::new(set.rho_inf);
+    let c = (co.beta + 0.5 * (co.alpha_m - co.alpha_f) - 1.0 / 6.0).abs();
+    let n = at_release.q.len() as f64;
+    let omega_max = (n.sqrt() * w_angle(theta_r) * (P / J) / c).sqrt();
+    println!("angular speed at the release {omega_r:e} rad/s (bound {omega_max:e} rad/s)");
+    assert!(omega_r.abs() < omega_max, "release speed {omega_r} rad/s");
     let (w, theta_eq) = ((K_S / J).sqrt(), -P / K_S);
     let (a, b) = (theta_r - theta_eq, omega_r / w);
     let theta_s = (-Y_STOP / L).asin();
@@ -137,10 +153,11 @@ fn creep_takes_large_steps_release_is_quasi_static_and_the_swing_is_resolved() {
         fast.rejected_steps - before.rejected_steps,
         integ.state().v[THETA].abs() * L
     );
-    // resolved: within the global error of the ~50 swing steps at rtol, 50 rtol |theta_s| / theta_dot
+    // resolved: within the global error of the swing's steps, each within the angle's weight at the
+    // stop, over the angular speed at the impact (measured with scaled angles: 26 steps, 114 ns off
+    // the reference, bound 179 ns)
     let steps = (fast.steps - before.steps) as f64;
-    let dt_swing =
-        steps * model.settings.rtol * theta_s.abs() / (w * a.hypot(b) * (w * swing).sin());
+    let dt_swing = steps * w_angle(theta_s) / (w * a.hypot(b) * (w * swing).sin());
     println!("impact tolerance {dt_swing:e} s");
     assert!(
         (t_imp - t_imp_ref).abs() < dt_swing,

@@ -486,6 +486,10 @@ impl MbsProblem for Driven<'_> {
     fn coordinate_owners(&self) -> Vec<(String, std::ops::Range<usize>)> {
         self.sys.coordinate_owners()
     }
+
+    fn angle_radii(&self) -> Vec<f64> {
+        self.sys.angle_radii()
+    }
 }
 
 /// Something the mechanism did inside an advance (breaker time, s).

@@ -282,6 +282,15 @@ pub trait MbsProblem {
     fn coordinate_owners(&self) -> Vec<(String, Range<usize>)> {
         Vec::new()
     }
+    /// Per coordinate, the radius (m) of a body whose rotation angle the coordinate is, 0 for every
+    /// other coordinate (lengths, modal coordinates): with [`Settings::scaled_angles`] the error
+    /// weight of an angle is then that of the displacement it causes at this radius. The default
+    /// (empty) marks no coordinate as an angle.
+    ///
+    /// [`Settings::scaled_angles`]: crate::mbd::Settings::scaled_angles
+    fn angle_radii(&self) -> Vec<f64> {
+        Vec::new()
+    }
 }
 
 #[cfg(test)]

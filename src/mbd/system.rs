@@ -1059,6 +1059,25 @@ impl MbsProblem for System {
         }
     }
 
+    fn angle_radii(&self) -> Vec<f64> {
+        let mut r = vec![0.0; self.nq];
+        for (k, &d) in self.body_dofs.iter().enumerate() {
+            // the farthest marker from the body frame's origin and, on a flexible body, the farthest
+            // node of its mesh; at least 1 mm (as the length scale of the constraint rows)
+            let nodes = self.flex_of[k]
+                .map(|f| self.flex[f].reduced.nodes.as_slice())
+                .unwrap_or_default();
+            r[d + 2] = self
+                .markers
+                .iter()
+                .filter(|m| m.body == Some(k))
+                .map(|m| m.point.norm())
+                .chain(nodes.iter().map(|n| n.position.norm()))
+                .fold(1e-3, f64::max);
+        }
+        r
+    }
+
     fn coordinate_owners(&self) -> Vec<(String, std::ops::Range<usize>)> {
         let ends = self.body_dofs.iter().skip(1).copied().chain([self.nq]);
         self.bodies

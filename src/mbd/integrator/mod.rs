@@ -44,6 +44,9 @@ pub struct Integrator {
     pub settings: Settings,
     state: State,
     ws: Work,
+    /// Per coordinate, the radius of the body whose angle it is (0: not an angle), from
+    /// [`MbsProblem::angle_radii`].
+    angle_r: Vec<f64>,
 }
 
 /// A copy carries the settings and the complete [`State`] (continuing from it is bit-identical); the
@@ -55,6 +58,7 @@ impl Clone for Integrator {
             settings: self.settings.clone(),
             state: self.state.clone(),
             ws: Work::empty(self.ws.n, self.ws.nc, self.ws.ne),
+            angle_r: self.angle_r.clone(),
         }
     }
 }
@@ -123,6 +127,7 @@ impl Integrator {
             settings,
             state,
             ws: Work::new(n, nc, ne),
+            angle_r: p.angle_radii(),
         };
         me.make_consistent(p, None, true)?;
         // a stop given as active whose multiplier already pulls lets go now
@@ -231,10 +236,26 @@ impl Integrator {
     /// A step of size h from the snapshot, retrying once with a fresh matrix if the reused one failed.
     fn attempt<P: MbsProblem>(&mut self, p: &mut P, h: f64) -> Result<(), StepFail> {
         let co = Coefficients::new(self.settings.rho_inf);
-        match try_step(p, &mut self.state, &mut self.ws, &self.settings, &co, h) {
+        match try_step(
+            p,
+            &mut self.state,
+            &mut self.ws,
+            &self.settings,
+            &self.angle_r,
+            &co,
+            h,
+        ) {
             Err(StepFail::NoConvergence { stale: true }) => {
                 self.state.newton.valid = false;
-                try_step(p, &mut self.state, &mut self.ws, &self.settings, &co, h)
+                try_step(
+                    p,
+                    &mut self.state,
+                    &mut self.ws,
+                    &self.settings,
+                    &self.angle_r,
+                    &co,
+                    h,
+                )
             }
             r => r,
         }
@@ -350,6 +371,7 @@ impl Integrator {
                     &self.state,
                     &self.ws,
                     &self.settings,
+                    &self.angle_r,
                     &Coefficients::new(self.settings.rho_inf),
                     h,
                 ),

@@ -58,6 +58,7 @@ pub(crate) fn try_step<P: MbsProblem>(
     st: &mut State,
     ws: &mut Work,
     set: &Settings,
+    angle_r: &[f64],
     co: &Coefficients,
     h: f64,
 ) -> Result<(), StepFail> {
@@ -234,7 +235,7 @@ pub(crate) fn try_step<P: MbsProblem>(
             // (of |q| but at least of a unit coordinate: a small angle or modal coordinate still
             // carries the round-off of the forces that move it)
             let floor = 8.0 * f64::EPSILON * st.q[i].abs().max(1.0) / set.newton_tol;
-            let wq = (set.atol_q + set.rtol * st.q[i].abs()).max(floor);
+            let wq = weight(set, angle_r, i, st.q[i].abs()).max(floor);
             let wv = ((set.atol_v + set.rtol * st.v[i].abs()) / gp).max(floor);
             s += (dq / wq).powi(2) + (dq / wv).powi(2);
         }
@@ -269,6 +270,18 @@ pub(crate) fn try_step<P: MbsProblem>(
     Err(StepFail::NoConvergence { stale: !fresh })
 }
 
+/// Error weight of coordinate `i` at magnitude `qa` (m or rad): atol_q + rtol qa, or for a body's
+/// angle (`angle_r[i]` > 0, the body's radius in m) with [`Settings::scaled_angles`] atol_q / r +
+/// rtol, the tolerance of the displacement the rotation causes at radius r, whatever the angle's
+/// value.
+#[inline]
+pub(crate) fn weight(set: &Settings, angle_r: &[f64], i: usize, qa: f64) -> f64 {
+    match angle_r.get(i) {
+        Some(&r) if set.scaled_angles && r > 0.0 => set.atol_q / r + set.rtol,
+        _ => set.atol_q + set.rtol * qa,
+    }
+}
+
 /// Whether a linear contraction at the rate of the last correction (`dq` after `prev`, weighted norms)
 /// leaves a remaining error above the rate test's tolerance after the `left` corrections that
 /// remain (Hairer & Wanner, Solving ODEs II, IV.8, Eq. (8.17)). Running out the iterations of a
@@ -290,8 +303,15 @@ fn too_slow(dq: f64, prev: f64, left: usize, set: &Settings) -> bool {
 /// q^(3) is taken from the second divided difference of the velocities over this and the previous
 /// step (velocities are smooth; the index-3 accelerations carry a parasitic, damped oscillation that
 /// makes an acceleration-based estimate noisy), or from (a1 - a0)/h on the first step after a restart.
-/// Weights are atol_q + rtol |q|; the step is accepted when the estimate is <= 1.
-pub(crate) fn error_norm(st: &State, ws: &Work, set: &Settings, co: &Coefficients, h: f64) -> f64 {
+/// Weights are those of [`weight`]; the step is accepted when the estimate is <= 1.
+pub(crate) fn error_norm(
+    st: &State,
+    ws: &Work,
+    set: &Settings,
+    angle_r: &[f64],
+    co: &Coefficients,
+    h: f64,
+) -> f64 {
     let n = ws.n;
     let bs = &ws.base;
     let c = (co.beta + 0.5 * (co.alpha_m - co.alpha_f) - 1.0 / 6.0).abs();
@@ -304,7 +324,7 @@ pub(crate) fn error_norm(st: &State, ws: &Work, set: &Settings, co: &Coefficient
             (st.a[i] - bs.a[i]) / h
         };
         let eq = c * h * h * h * jerk;
-        let wq = set.atol_q + set.rtol * bs.q[i].abs().max(st.q[i].abs());
+        let wq = weight(set, angle_r, i, bs.q[i].abs().max(st.q[i].abs()));
         s += (eq / wq).powi(2);
     }
     (s / n.max(1) as f64).sqrt()

@@ -25,7 +25,8 @@ pub struct Settings {
     pub rho_inf: f64,
     /// Relative tolerance of the local error, default 1e-6.
     pub rtol: f64,
-    /// Absolute tolerance on positions, m or rad, default 1e-8.
+    /// Absolute tolerance on positions, m, default 1e-8 (and on angles, rad, without
+    /// [`Settings::scaled_angles`]).
     pub atol_q: f64,
     /// Absolute tolerance on velocities, m/s or rad/s, default 1e-6.
     pub atol_v: f64,
@@ -61,6 +62,17 @@ pub struct Settings {
     /// After every accepted step, project the velocities onto the velocity constraints
     /// Psi_q v + Psi_t = 0 (mass-weighted; one extra factorization per step), default false.
     pub project_velocities: bool,
+    /// Weigh the error of a body's angle by the displacement it causes at the body's radius r (the
+    /// farthest marker or mesh node from the body frame's origin, at least 1 mm): the weight is
+    /// atol_q / r + rtol rad instead of atol_q + rtol |theta|, default true. Without it an angle
+    /// near zero gets the tolerance of a length (1e-9 rad moves a 10 mm lever's end by 1e-11 m, a
+    /// hundred times less than `atol_q` allows a position), an angle near pi one three times
+    /// looser than rtol, and the weight depends on where the model file put the angle's zero.
+    /// Measured on the breaker (docs/mbd-benchmarks.md, Session 24): 0.66 x the steps and 0.80 x
+    /// the instructions of the 1.2 Ii trip, with the contact angle as far from an rtol 1e-8
+    /// reference as before; the latch release, located on the latch tip's position, 58 to 170 ns
+    /// from it instead of 11 to 29 ns.
+    pub scaled_angles: bool,
 }
 
 impl Default for Settings {
@@ -81,6 +93,7 @@ impl Default for Settings {
             jacobian_h_ratio: 1.15,
             error_control: true,
             project_velocities: false,
+            scaled_angles: true,
         }
     }
 }
