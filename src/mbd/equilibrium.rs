@@ -67,6 +67,49 @@ impl Eval {
     }
 }
 
+/// Buffers of [`evaluate`] and [`project`], allocated once per [`static_equilibrium`] (a creep path
+/// of the breaker solves some 600 equilibria at each instantiation, and allocating and zeroing these
+/// in every evaluation and projection took a fifth of it). Every buffer is overwritten before it is
+/// read; none carries anything from one call to the next.
+struct Scratch {
+    /// Zero velocities, n.
+    v: Vec<f64>,
+    /// n-vectors: LU solve scratch, M^-1 Q and M^-1 R.
+    tmp: Vec<f64>,
+    minv: Vec<f64>,
+    /// Y = M^-1 J^T of the active rows, column by column (rows x n).
+    y: Vec<f64>,
+    /// The rows x rows system J M^-1 J^T, its copy eliminated by the factorization, and the
+    /// right-hand side and solve scratch.
+    a: Vec<f64>,
+    a_lu: Vec<f64>,
+    b: Vec<f64>,
+    t2: Vec<f64>,
+    lu: Lu,
+    /// The mass matrix eliminated by its factorization (n x n), and the factorization of
+    /// [`project`].
+    m_lu: Vec<f64>,
+    mlu: Lu,
+}
+
+impl Scratch {
+    fn new(n: usize, rows: usize) -> Self {
+        Scratch {
+            v: vec![0.0; n],
+            tmp: vec![0.0; n],
+            minv: vec![0.0; n],
+            y: vec![0.0; rows * n],
+            a: vec![0.0; rows * rows],
+            a_lu: vec![0.0; rows * rows],
+            b: vec![0.0; rows],
+            t2: vec![0.0; rows],
+            lu: Lu::new(rows),
+            m_lu: vec![0.0; n * n],
+            mlu: Lu::new(n),
+        }
+    }
+}
+
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
@@ -80,45 +123,46 @@ fn evaluate<P: MbsProblem>(
     topo: &Topology,
     rows: &[usize],
     e: &mut Eval,
+    w: &mut Scratch,
 ) -> Result<(), MbdError> {
     let n = q.len();
-    let v = vec![0.0; n];
-    p.forces(t, q, &v, topo, &mut e.f);
-    p.constraints(t, q, &v, None, topo, &mut e.ce);
+    let v = &w.v[..n];
+    p.forces(t, q, v, topo, &mut e.f);
+    p.constraints(t, q, v, None, topo, &mut e.ce);
     p.mass(q, &mut e.m);
+    w.m_lu.copy_from_slice(&e.m);
     e.mlu
-        .factor(&mut e.m.clone())
+        .factor(&mut w.m_lu)
         .map_err(|column| MbdError::Singular { t, column })?;
-    let mut tmp = vec![0.0; n];
+    let tmp = &mut w.tmp[..n];
     let nr = rows.len();
     // Y = M^-1 J^T column by column
-    let mut y = vec![0.0; nr * n];
+    let y = &mut w.y[..nr * n];
     for (k, &row) in rows.iter().enumerate() {
         let col = &mut y[k * n..(k + 1) * n];
         col.copy_from_slice(&e.ce.jac[row * n..(row + 1) * n]);
-        e.mlu.solve(col, &mut tmp);
+        e.mlu.solve(col, tmp);
     }
-    let mut minv_f = e.f.clone();
-    e.mlu.solve(&mut minv_f, &mut tmp);
+    let minv_f = &mut w.minv[..n];
+    minv_f.copy_from_slice(&e.f);
+    e.mlu.solve(minv_f, tmp);
     e.lambda.iter_mut().for_each(|x| *x = 0.0);
     if nr > 0 {
-        let mut a = vec![0.0; nr * nr];
-        let mut b = vec![0.0; nr];
+        let (a, b) = (&mut w.a[..nr * nr], &mut w.b[..nr]);
         for (i, &ri) in rows.iter().enumerate() {
             let ji = &e.ce.jac[ri * n..(ri + 1) * n];
-            b[i] = dot(ji, &minv_f);
+            b[i] = dot(ji, minv_f);
             for j in 0..nr {
                 a[i * nr + j] = dot(ji, &y[j * n..(j + 1) * n]);
             }
         }
-        let mut lu = Lu::new(nr);
-        lu.factor(&mut a.clone())
-            .map_err(|column| MbdError::Singular {
-                t,
-                column: n + column,
-            })?;
-        let mut t2 = vec![0.0; nr];
-        lu.solve(&mut b, &mut t2);
+        let a_lu = &mut w.a_lu[..nr * nr];
+        a_lu.copy_from_slice(a);
+        w.lu.factor(a_lu).map_err(|column| MbdError::Singular {
+            t,
+            column: n + column,
+        })?;
+        w.lu.solve(b, &mut w.t2[..nr]);
         for (k, &row) in rows.iter().enumerate() {
             e.lambda[row] = b[k];
         }
@@ -130,10 +174,11 @@ fn evaluate<P: MbsProblem>(
             *ri -= j * l;
         }
     }
-    let mut minv_r = e.r.clone();
-    e.mlu.solve(&mut minv_r, &mut tmp);
-    e.merit = dot(&e.r, &minv_r);
-    p.constraints(t, q, &v, Some(&e.lambda), topo, &mut e.ce);
+    let minv_r = &mut w.minv[..n];
+    minv_r.copy_from_slice(&e.r);
+    e.mlu.solve(minv_r, tmp);
+    e.merit = dot(&e.r, minv_r);
+    p.constraints(t, q, v, Some(&e.lambda), topo, &mut e.ce);
     Ok(())
 }
 
@@ -153,26 +198,26 @@ fn project<P: MbsProblem>(
     topo: &Topology,
     rows: &[usize],
     ce: &mut ConstraintEval,
+    w: &mut Scratch,
 ) {
     let n = q.len();
     let m = rows.len();
     if m == 0 {
         return;
     }
-    let v = vec![0.0; n];
-    let mut mass = vec![0.0; n * n];
-    p.mass(q, &mut mass);
-    let mut mlu = Lu::new(n);
-    if mlu.factor(&mut mass).is_err() {
+    let v = &w.v[..n];
+    let mass = &mut w.m_lu[..n * n];
+    p.mass(q, mass);
+    let mlu = &mut w.mlu;
+    if mlu.factor(mass).is_err() {
         return;
     }
-    let mut a = vec![0.0; m * m];
-    let (mut b, mut tmp) = (vec![0.0; m], vec![0.0; m]);
-    let mut y = vec![0.0; m * n];
-    let mut tmp_n = vec![0.0; n];
-    let mut lu = Lu::new(m);
+    let a = &mut w.a[..m * m];
+    let (b, tmp) = (&mut w.b[..m], &mut w.t2[..m]);
+    let y = &mut w.y[..m * n];
+    let tmp_n = &mut w.tmp[..n];
     for _ in 0..4 {
-        p.constraints(t, q, &v, None, topo, ce);
+        p.constraints(t, q, v, None, topo, ce);
         if ce.scaled_residual() <= 1e-14 {
             return;
         }
@@ -180,7 +225,7 @@ fn project<P: MbsProblem>(
         for (k, &row) in rows.iter().enumerate() {
             let col = &mut y[k * n..(k + 1) * n];
             col.copy_from_slice(&ce.jac[row * n..(row + 1) * n]);
-            mlu.solve(col, &mut tmp_n);
+            mlu.solve(col, tmp_n);
         }
         for (i, &ri) in rows.iter().enumerate() {
             b[i] = ce.phi[ri];
@@ -188,10 +233,12 @@ fn project<P: MbsProblem>(
                 a[i * m + j] = dot(&ce.jac[ri * n..(ri + 1) * n], &y[j * n..(j + 1) * n]);
             }
         }
-        if lu.factor(&mut a.clone()).is_err() {
+        let a_lu = &mut w.a_lu[..m * m];
+        a_lu.copy_from_slice(a);
+        if w.lu.factor(a_lu).is_err() {
             return;
         }
-        lu.solve(&mut b, &mut tmp);
+        w.lu.solve(b, tmp);
         for (c, qc) in q.iter_mut().enumerate() {
             let d: f64 = (0..m).map(|k| y[k * n + c] * b[k]).sum();
             *qc -= d;
@@ -313,11 +360,13 @@ pub fn static_equilibrium<P: MbsProblem>(
     let v0 = vec![0.0; n];
     p.constraints(t, q, &v0, None, topo, &mut e.ce);
     let rows: Vec<usize> = (0..nc).filter(|&r| e.ce.active[r]).collect();
-    project(p, t, q, topo, &rows, &mut e.ce);
-    evaluate(p, t, q, topo, &rows, &mut e)?;
+    let mut w = Scratch::new(n, rows.len());
+    project(p, t, q, topo, &rows, &mut e.ce, &mut w);
+    evaluate(p, t, q, topo, &rows, &mut e, &mut w)?;
     let (mut km, mut cm) = (vec![0.0; n * n], vec![0.0; n * n]);
     let m = n + rows.len();
     let mut a = vec![0.0; m * m];
+    let mut a_lu = vec![0.0; m * m];
     let mut b = vec![0.0; m];
     let mut tmp = vec![0.0; m];
     let mut lu = Lu::new(m);
@@ -378,7 +427,8 @@ pub fn static_equilibrium<P: MbsProblem>(
             for (k, &row) in rows.iter().enumerate() {
                 b[n + k] = -e.ce.phi[row];
             }
-            let ok = lu.factor(&mut a.clone()).is_ok();
+            a_lu.copy_from_slice(&a);
+            let ok = lu.factor(&mut a_lu).is_ok();
             if ok {
                 lu.solve(&mut b, &mut tmp);
                 // the full step; the Newton step (no shift) also halved up to BACKTRACK times before
@@ -392,8 +442,8 @@ pub fn static_equilibrium<P: MbsProblem>(
                     for i in 0..n {
                         q_try[i] = q[i] + alpha * b[i];
                     }
-                    project(p, t, &mut q_try, topo, &rows, &mut trial.ce);
-                    if evaluate(p, t, &q_try, topo, &rows, &mut trial).is_ok()
+                    project(p, t, &mut q_try, topo, &rows, &mut trial.ce, &mut w);
+                    if evaluate(p, t, &q_try, topo, &rows, &mut trial, &mut w).is_ok()
                         && trial.merit < e.merit
                     {
                         accepted = true;
