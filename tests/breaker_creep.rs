@@ -78,6 +78,53 @@ fn thermal_release_is_the_limit_point_of_the_creep_path() {
     assert!((travel - p.latch_release_travel).abs() < 1e-3 * p.latch_release_travel);
 }
 
+/// The limit point does not depend on the increments that led to it: the path in increments of
+/// 10 um of free deflection and in the calibration's 0.5 mm both end at T on the start of the face's
+/// edge, at curvatures within two creep tolerances of each other (each is within one of the
+/// crossing), and every accepted increment of both keeps within the continuity bounds (T's slide
+/// 20 um, the push's change 0.2 N) that tell a neighbouring equilibrium from a jump.
+#[test]
+fn the_limit_point_does_not_depend_on_the_increments() {
+    let b = Breaker::new(Params::default(), &model()).unwrap();
+    let gap = b.calibration().tripbar_gap;
+    let tol = b.mechanism().creep_tolerance();
+    let mut ends = Vec::new();
+    for step in [1e-5, 5e-4] {
+        let mut m = b.mechanism().clone();
+        let (trace, end) = m.creep_path(step, gap + 3e-3, true, false);
+        let Creep::Limit { kappa, reason } = end else {
+            panic!("no limit point in increments of {step} m")
+        };
+        assert_eq!(reason, LimitReason::EdgeReached);
+        let last = trace.last().unwrap();
+        let (slide, push) = trace.windows(2).fold((0.0_f64, 0.0_f64), |(s, f), w| {
+            (
+                s.max((w[1].latch_s - w[0].latch_s).abs()),
+                f.max((w[1].push - w[0].push).abs()),
+            )
+        });
+        println!(
+            "increments of {:.0} um: {} equilibria, limit at {kappa:.9} 1/m, s {:.4} um, push {:.6} N; \
+             largest slide {:.2} um, largest push change {:.4} N",
+            step * 1e6,
+            trace.len(),
+            last.latch_s * 1e6,
+            last.push,
+            slide * 1e6,
+            push
+        );
+        assert!((last.latch_s - 0.8e-3).abs() < 1e-8, "s = {}", last.latch_s);
+        assert!(slide <= 2e-5 && push <= 0.2);
+        ends.push(kappa);
+    }
+    assert!(
+        (ends[0] - ends[1]).abs() <= 2.0 * tol,
+        "limit points {:.9} and {:.9} 1/m, tolerance {tol:.3e}",
+        ends[0],
+        ends[1]
+    );
+}
+
 /// Diagnosis of the static solve before the continuation (the release push of 3.07-3.19 N): the
 /// engine's regularized friction vanishes at zero speed, so the static solve had a frictionless latch.
 /// It leaves its rest stop at a much smaller push, reaches the edge at 2.8 N, and the static solver then

@@ -22,7 +22,7 @@
 //!   (`Mechanism::creep`; quasi-static creep of bimetal, trip bar and latch: their inertia is
 //!   negligible against the thermal time scale of seconds), with the latch-face Coulomb friction at
 //!   impending slip. The path ends where T reaches the rounded edge of the latch face (located by
-//!   bisection in the curvature; [`LimitReason::EdgeReached`] says why the path is not followed into
+//!   the secant in the curvature; [`LimitReason::EdgeReached`] says why the path is not followed into
 //!   the contact law's edge ramp): the latch lets the cradle go there, and the mechanism switches to
 //!   dynamics from the last equilibrium.
 //! - **Dynamic**: the generalized-alpha integration of the multibody engine, with events for contact
@@ -72,12 +72,16 @@ const CREEP_TOL: f64 = 1e-9;
 const CREEP_MAX_SLIDE: f64 = 2e-5;
 /// Largest change of the bimetal push in one accepted increment of the creep path, N.
 const CREEP_MAX_PUSH: f64 = 0.2;
+/// Fraction of the continuity bounds ([`CREEP_MAX_SLIDE`], [`CREEP_MAX_PUSH`]) that the next
+/// increment of the creep path aims at, at the rates of the last one.
+const CREEP_SAFETY: f64 = 0.8;
 /// Most increments (static solves) one continuation of the creep path may take: a backstop that
 /// makes every continuation end. With a bimetal bent far beyond what the mechanism allows (a specific
 /// deflection 1000 times the default, found by a parameter fuzz; the calibration now refuses it) the
 /// halving and doubling of the increment went on for minutes inside fmi2ExitInitializationMode.
-/// Measured in tests/breaker_creep.rs and tests/breaker_release.rs: at most 104 increments per
-/// continuation, 1687 in the diagnostic frictionless path into the latch face's edge ramp.
+/// Measured in tests/breaker_creep.rs and tests/breaker_release.rs: at most 73 increments per
+/// continuation, the diagnostic frictionless path into the latch face's edge ramp included (104, and
+/// 1687 in that path, with the halving and doubling before session 25's step control).
 const CREEP_MAX_INCREMENTS: usize = 10_000;
 /// Free-deflection change below which the held creep equilibrium is not solved again, m (a push of
 /// 0.45 mN on the bimetal tip): the release is then located to within this much deflection.
@@ -428,13 +432,22 @@ impl MbsProblem for Driven<'_> {
     ) {
         self.sys.force_jacobians(t, q, v, topo, k, c);
         if self.drive.slip {
-            // the friction of the creep path: K = -dQ/dq by central differences (a few coordinates
-            // of latch and cradle are involved; only static solves use it)
+            // the friction of the creep path: K = -dQ/dq by central differences (only static
+            // solves use it). It depends on the coordinates of the latch face's two bodies alone:
+            // the other columns of the difference are exactly zero and are not formed
             let n = q.len();
             let c_latch = self.ix.latch_face;
             let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
             let mut qe = q.to_vec();
-            for col in 0..n {
+            let face = &self.sys.contacts[c_latch];
+            let dofs = |mk: usize| {
+                let m = &self.sys.markers[mk];
+                m.body
+                    .map_or(0..0, |_| m.first_dof..m.first_dof + 3 + m.modes())
+            };
+            let (ri, rj) = (dofs(face.mi), dofs(face.mj));
+            let cols = ri.clone().chain(rj.filter(|c| !ri.contains(c)));
+            for col in cols {
                 let h = 1e-9 * q[col].abs().max(1e-3);
                 fp.iter_mut().for_each(|x| *x = 0.0);
                 fm.iter_mut().for_each(|x| *x = 0.0);
@@ -527,6 +540,25 @@ pub struct CreepPoint {
     pub latch_s: f64,
     /// Penetration of T into the latch face, m.
     pub latch_penetration: f64,
+}
+
+/// The equilibrium found by one increment of the creep path (kept or not) against the held one:
+/// T's position on the latch face before and after and the start of the face's edge (m, counted as
+/// [`CreepPoint::latch_s`]), and the change of the bimetal push (N).
+#[derive(Clone, Copy, Debug)]
+struct Trial {
+    s_before: f64,
+    s_after: f64,
+    edge_start: f64,
+    push: f64,
+}
+
+impl Trial {
+    /// The larger of T's slide and the push's change as fractions of their continuity bounds
+    /// ([`CREEP_MAX_SLIDE`], [`CREEP_MAX_PUSH`]): above 1 the increment is a jump.
+    fn used(self) -> f64 {
+        ((self.s_after - self.s_before).abs() / CREEP_MAX_SLIDE).max(self.push / CREEP_MAX_PUSH)
+    }
 }
 
 /// Why the latched creep path ends.
@@ -1620,8 +1652,16 @@ impl Mechanism {
     /// One increment of the creep path: the equilibrium at curvature `kappa` (1/m) from the held one
     /// (with the latch-face friction at impending slip when `drive.slip`). Kept when it exists, still carries T on the
     /// latch face with cradle, shaft and arm on the stops they were on, and is a neighbour of the held
-    /// one; otherwise the held state is restored and the reason returned.
-    fn creep_step(&mut self, t: f64, drive: &Drive, kappa: f64) -> Result<(), LimitReason> {
+    /// one; otherwise the held state is restored and the reason returned. The [`Trial`] says how far
+    /// the equilibrium found (kept or not) is from the held one, for the next increment.
+    fn creep_step(
+        &mut self,
+        t: f64,
+        drive: &Drive,
+        kappa: f64,
+        trial: &mut Option<Trial>,
+    ) -> Result<(), LimitReason> {
+        *trial = None;
         let before = self.creep_point(self.st.creep_kappa);
         let saved = (self.st.q_held.clone(), self.st.topo_held.clone());
         let d = Drive { kappa, ..*drive };
@@ -1649,6 +1689,12 @@ impl Mechanism {
                         -a - face.edge
                     }
                 });
+                *trial = Some(Trial {
+                    s_before: before.latch_s,
+                    s_after: after.latch_s,
+                    edge_start,
+                    push: (after.push - before.push).abs(),
+                });
                 if after.latch_force <= 0.0 || !stops_kept || !closed {
                     Err(LimitReason::Unlatched)
                 } else if after.latch_s >= edge_start && !self.follow_edge {
@@ -1672,8 +1718,13 @@ impl Mechanism {
     /// Follows the latched static path of the thermal creep (bimetal, trip bar and latch move
     /// quasi-statically: their inertia is negligible on the thermal time scale) by continuation in the
     /// bimetal curvature, from the held equilibrium at [`MechState::creep_kappa`] to `drive.kappa`:
-    /// each increment starts from the last equilibrium, is halved when the equilibrium does not exist
-    /// or is not a latched neighbour, and doubled again after two successes. The contact laws are the
+    /// each increment starts from the last equilibrium. It is halved when the equilibrium does not
+    /// exist or is not latched; past the continuity bounds ([`CREEP_MAX_SLIDE`], [`CREEP_MAX_PUSH`])
+    /// it is cut to the increment that would have reached [`CREEP_SAFETY`] of them at the rates found
+    /// (at most half of it). After a success the next increment is aimed at that fraction of the
+    /// bounds at the rates of this one, and doubled at most, after two successes. When T has been
+    /// found past the start of the face's edge, the crossing is bracketed and the next try is the
+    /// secant's (T's position is smooth in the curvature). The contact laws are the
     /// model's (the compliant bimetal-bar and bar-latch onsets, the latch face with its edge ramp),
     /// with the latch-face Coulomb friction at impending slip towards the face end: a rate-independent
     /// friction is what holds a latch creeping at micrometres per second. When an increment of less
@@ -1682,43 +1733,110 @@ impl Mechanism {
     ///
     /// On a falling curvature the path is followed back with the same friction direction (no
     /// stick-slip hysteresis: the latch returns as it came).
-    fn creep(&mut self, t: f64, drive: &Drive, mut trace: Option<&mut Vec<CreepPoint>>) -> Creep {
+    fn creep(&mut self, t: f64, drive: &Drive, trace: Option<&mut Vec<CreepPoint>>) -> Creep {
+        self.creep_from(t, drive, trace, None).0
+    }
+
+    /// [`Mechanism::creep`] with the first increment `h0` (1/m; `None`: the whole way to
+    /// `drive.kappa` at once), returning with the outcome the increment it would take next.
+    fn creep_from(
+        &mut self,
+        t: f64,
+        drive: &Drive,
+        mut trace: Option<&mut Vec<CreepPoint>>,
+        h0: Option<f64>,
+    ) -> (Creep, f64) {
         let target = drive.kappa;
         let tol = self.creep_tolerance();
-        let mut h = target - self.st.creep_kappa;
+        let mut h = h0.map_or(target - self.st.creep_kappa, |h| {
+            h.abs() * (target - self.st.creep_kappa).signum()
+        });
         let mut streak = 0;
         let mut increments = 0;
+        let mut trial = None;
+        // a curvature at which T was found past the start of the face's edge, with T's position
+        // there and the edge's start (m): the far end of the bracket of the limit point
+        let mut beyond: Option<(f64, f64, f64)> = None;
+        // T's position in the held equilibrium, m (known once an increment has been tried)
+        let mut s_held = None;
         while self.st.creep_kappa != target {
             let k0 = self.st.creep_kappa;
             increments += 1;
             if increments > CREEP_MAX_INCREMENTS {
-                return Creep::Stalled { kappa: k0 };
+                return (Creep::Stalled { kappa: k0 }, h);
             }
-            let k = if (target - k0).abs() <= h.abs() {
-                target
-            } else {
-                k0 + h
+            let k = match beyond {
+                // the limit point at the edge: T's position is smooth in the curvature, so the next
+                // try is the secant's crossing, half a tolerance short of it and at least half a
+                // tolerance from either end of the bracket; it ends within a tolerance of the held
+                // equilibrium, as a halving would (20 solves from an increment of 5e-3 1/m, 2 or 3
+                // this way)
+                Some((kb, sb, edge)) => {
+                    let d = kb - k0;
+                    if d.abs() <= tol {
+                        let reason = LimitReason::EdgeReached;
+                        return (Creep::Limit { kappa: kb, reason }, h);
+                    }
+                    let s0: f64 = s_held.unwrap_or(edge);
+                    let frac = ((edge - s0) / (sb - s0)).clamp(0.0, 1.0);
+                    let half = 0.5 * tol;
+                    k0 + d.signum() * (frac * d.abs() - half).clamp(half, d.abs() - half)
+                }
+                _ if (target - k0).abs() <= h.abs() => target,
+                _ => k0 + h,
             };
-            match self.creep_step(t, drive, k) {
+            let r = self.creep_step(t, drive, k, &mut trial);
+            if let Some(tr) = trial {
+                s_held = Some(if r.is_ok() { tr.s_after } else { tr.s_before });
+            }
+            match r {
                 Ok(()) => {
                     if let Some(tr) = trace.as_deref_mut() {
                         tr.push(self.creep_point(k));
                     }
                     streak += 1;
-                    if streak >= 2 {
-                        h *= 2.0;
+                    // the next increment: doubled after two successes, but at most the one that
+                    // reaches CREEP_SAFETY of the continuity bounds at this one's rates of slide
+                    // and push (doubled regardless, every third solve of the breaker's path jumped
+                    // past them and was rejected); an increment cut short at the target does not
+                    // shrink the next one
+                    let grow = if streak >= 2 { 2.0 } else { 1.0 };
+                    let used = trial.map_or(0.0, Trial::used);
+                    let base = if beyond.is_none() && k == target && (k - k0).abs() < h.abs() {
+                        h
+                    } else {
+                        k - k0
+                    };
+                    h = base * grow;
+                    if used > 0.0 && h.abs() > (k - k0).abs() * CREEP_SAFETY / used {
+                        h = (k - k0) * CREEP_SAFETY / used;
                     }
                 }
                 Err(reason) => {
                     if (k - k0).abs() <= tol {
-                        return Creep::Limit { kappa: k, reason };
+                        return (Creep::Limit { kappa: k, reason }, h);
                     }
                     streak = 0;
-                    h = 0.5 * (k - k0);
+                    h = match (&reason, trial) {
+                        // past the continuity bounds: the increment that would have reached
+                        // CREEP_SAFETY of them at this trial's rates, at most half of it
+                        (LimitReason::Jump, Some(tr)) if tr.used() > 0.0 => {
+                            (k - k0) * (CREEP_SAFETY / tr.used()).min(0.5)
+                        }
+                        _ => 0.5 * (k - k0),
+                    };
+                    beyond = match (&reason, trial) {
+                        (LimitReason::EdgeReached, Some(tr))
+                            if tr.s_after >= tr.edge_start && tr.edge_start > tr.s_before =>
+                        {
+                            Some((k, tr.s_after, tr.edge_start))
+                        }
+                        _ => None,
+                    };
                 }
             }
         }
-        Creep::Held
+        (Creep::Held, h)
     }
 
     /// The latched creep path from the held state, without current, in increments of `step` (m) of
@@ -1748,10 +1866,15 @@ impl Mechanism {
             slip: friction,
         };
         let mut f = 0.5 * self.st.creep_kappa * self.bimetal_length * self.bimetal_length;
+        // each stretch of `step` starts with the increment the last one ended with: a first try
+        // of the whole stretch past the limit point found no equilibrium in 60 Newton iterations
+        // twice, and took more than half of the path's time
+        let mut h = None;
         while f < f_max {
             f = (f + step).min(f_max);
             let k = self.loads.kappa(f);
-            let r = self.creep(0.0, &drive(k), Some(&mut trace));
+            let (r, next) = self.creep_from(0.0, &drive(k), Some(&mut trace), h);
+            h = Some(next);
             if r != Creep::Held {
                 self.follow_edge = false;
                 self.update_kinematics();

@@ -152,7 +152,7 @@ pub struct Simulation {
     /// `params` changed since `breaker` was built.
     dirty: bool,
     /// The breaker as last built, before any step, with the parameters it was built from: a build
-    /// from the same parameters is a copy of it (a build is deterministic, and takes some 0.3 s:
+    /// from the same parameters is a copy of it (a build is deterministic, and takes some 0.1 s:
     /// the calibration, the settled start state and the thermal release point). Shared by copies.
     built: Option<Arc<Built>>,
     /// The phase of the instance.
