@@ -1770,7 +1770,9 @@ impl Mechanism {
                 // try is the secant's crossing, half a tolerance short of it and at least half a
                 // tolerance from either end of the bracket; it ends within a tolerance of the held
                 // equilibrium, as a halving would (20 solves from an increment of 5e-3 1/m, 2 or 3
-                // this way)
+                // this way). After two successes in a row the bracket's far end has not moved (a
+                // secant on a curved path can approach from one side only): the midpoint then, so
+                // that the bracket at least halves every other try
                 Some((kb, sb, edge)) => {
                     let d = kb - k0;
                     if d.abs() <= tol {
@@ -1778,7 +1780,11 @@ impl Mechanism {
                         return (Creep::Limit { kappa: kb, reason }, h);
                     }
                     let s0: f64 = s_held.unwrap_or(edge);
-                    let frac = ((edge - s0) / (sb - s0)).clamp(0.0, 1.0);
+                    let frac = if streak >= 2 {
+                        0.5
+                    } else {
+                        ((edge - s0) / (sb - s0)).clamp(0.0, 1.0)
+                    };
                     let half = 0.5 * tol;
                     k0 + d.signum() * (frac * d.abs() - half).clamp(half, d.abs() - half)
                 }
