@@ -53,10 +53,18 @@ RUNS = [opening(m, f) for f in (True, False) for m in (1.2, 2.0, 5.0)] + [
 def compare(name, a, b):
     """Prints the comparison of one run; returns True when identical."""
     (ta, ya), (tb, yb) = a, b
-    if len(ta) != len(tb) or not np.array_equal(ta, tb):
+    if len(ta) != len(tb):
         print(f"{name}: different communication points ({len(ta)} against {len(tb)})")
         return False
     same = True
+    if not np.array_equal(ta, tb):
+        # as many points, placed differently (a master that ends its steps at the current's zeros):
+        # the values are still compared point by point
+        same = False
+        d = np.abs(ta - tb)
+        first = int(np.argmax(d > 0))
+        print(f"{name}: the communication points differ from t = {ta[first] * 1e3:.3f} ms on, "
+              f"by at most {np.max(d) * 1e9:.1f} ns ({len(ta)} points)")
     for k in ya:
         x, y = np.asarray(ya[k], float), np.asarray(yb[k], float)
         if np.array_equal(x, y, equal_nan=True):

@@ -124,7 +124,7 @@ pub(crate) fn try_step<P: MbsProblem>(
         1.0
     };
     // corrections that stop decreasing at a few newton_tol are round-off (at tiny steps the velocity
-    // weights (atol_v + rtol |v|) / gamma' fall below the round-off of the positions)
+    // weights `weight_v` / gamma' fall below the round-off of the positions)
     let mut stalled = false;
     for it in 0..=set.max_newton {
         let need = !st.newton.valid || set.jacobian == JacobianStrategy::RefreshEveryIteration;
@@ -236,7 +236,7 @@ pub(crate) fn try_step<P: MbsProblem>(
             // carries the round-off of the forces that move it)
             let floor = 8.0 * f64::EPSILON * st.q[i].abs().max(1.0) / set.newton_tol;
             let wq = weight(set, angle_r, i, st.q[i].abs()).max(floor);
-            let wv = ((set.atol_v + set.rtol * st.v[i].abs()) / gp).max(floor);
+            let wv = (weight_v(set, angle_r, i, st.v[i].abs()) / gp).max(floor);
             s += (dq / wq).powi(2) + (dq / wv).powi(2);
         }
         for r in 0..nc {
@@ -279,6 +279,18 @@ pub(crate) fn weight(set: &Settings, angle_r: &[f64], i: usize, qa: f64) -> f64 
     match angle_r.get(i) {
         Some(&r) if set.scaled_angles && r > 0.0 => set.atol_q / r + set.rtol,
         _ => set.atol_q + set.rtol * qa,
+    }
+}
+
+/// Newton weight of the velocity of coordinate `i` at magnitude `va` (m/s or rad/s): atol_v + rtol
+/// va, or for a body's angle (`angle_r[i]` = r > 0) with [`Settings::scaled_angles`] atol_v / r +
+/// rtol va, the tolerance of the velocity the rotation rate causes at the body's radius r (a point
+/// at r moves at r va, and gets the tolerance atol_v + rtol r va).
+#[inline]
+pub(crate) fn weight_v(set: &Settings, angle_r: &[f64], i: usize, va: f64) -> f64 {
+    match angle_r.get(i) {
+        Some(&r) if set.scaled_angles && r > 0.0 => set.atol_v / r + set.rtol * va,
+        _ => set.atol_v + set.rtol * va,
     }
 }
 
@@ -328,4 +340,44 @@ pub(crate) fn error_norm(
         s += (eq / wq).powi(2);
     }
     (s / n.max(1) as f64).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_angle_rate_is_weighted_as_the_velocity_it_causes_at_the_body_radius() {
+        let set = Settings {
+            atol_v: 1e-5,
+            rtol: 1e-6,
+            ..Settings::default()
+        };
+        // coordinate 0 a length, 1 the angle of a body of radius 20 mm
+        let (r, omega) = (0.02, 3.0);
+        let radii = [0.0, r];
+        // the rate omega moves the point at r at r omega: its weight times r is that speed's weight
+        let w_rate = weight_v(&set, &radii, 1, omega);
+        let w_point = weight_v(&set, &radii, 0, r * omega);
+        assert!(
+            (w_rate * r - w_point).abs() <= 1e-15 * w_point,
+            "{w_rate} {w_point}"
+        );
+        // 50 times looser than atol_v itself on a rate near zero
+        assert!((weight_v(&set, &radii, 1, 0.0) / set.atol_v - 1.0 / r).abs() < 1e-9);
+        // without scaled angles a rate is weighted as a speed, like any coordinate
+        let unscaled = Settings {
+            scaled_angles: false,
+            ..set.clone()
+        };
+        assert_eq!(
+            weight_v(&unscaled, &radii, 1, omega),
+            weight_v(&unscaled, &radii, 0, omega)
+        );
+        // and a coordinate beyond the radii is not an angle
+        assert_eq!(
+            weight_v(&set, &radii, 5, omega),
+            set.atol_v + set.rtol * omega
+        );
+    }
 }

@@ -28,7 +28,8 @@ pub struct Settings {
     /// Absolute tolerance on positions, m, default 1e-8 (and on angles, rad, without
     /// [`Settings::scaled_angles`]).
     pub atol_q: f64,
-    /// Absolute tolerance on velocities, m/s or rad/s, default 1e-6.
+    /// Absolute tolerance on velocities in the Newton test (not in the error estimate), m/s, default
+    /// 1e-6 (and on angular velocities, rad/s, without [`Settings::scaled_angles`]).
     pub atol_v: f64,
     /// First step size, and the largest step after an event (restart), s, default 1e-5.
     pub h_init: f64,
@@ -72,6 +73,14 @@ pub struct Settings {
     /// the instructions of the 1.2 Ii trip, with the contact angle as far from an rtol 1e-8
     /// reference as before; the latch release, located on the latch tip's position, 58 to 170 ns
     /// from it instead of 11 to 29 ns.
+    ///
+    /// The Newton test weighs the angle's rate alike, by the velocity it causes at r: atol_v / r +
+    /// rtol |omega| rad/s instead of atol_v + rtol |omega| (session 26). With atol_v on the rates,
+    /// an angle's rate was the largest term of the first correction's norm in 1282 of the 1336
+    /// converged step attempts of the 1.2 Ii trip that took two corrections or more. Measured on
+    /// the breaker (docs/mbd-benchmarks.md, Session 26): 0.885 x the Newton iterations and 0.912 x
+    /// the instructions of the flexible 1.2 Ii trip, 0.825 x and 0.861 x rigid, with the contact
+    /// angle about as far from an rtol 1e-8 reference as before.
     pub scaled_angles: bool,
 }
 
