@@ -3,11 +3,13 @@
 //! first-order derivative, directional derivatives, snapshots and their portable serialization.
 //! Nothing here knows about FMI types; the FMI layer maps [`CosimError`] to statuses and log lines.
 
+mod builds;
 pub mod serialize;
 
 use crate::breaker::variables::{Access, Range, VARIABLES, VR_CURRENT, Value, ValueType, by_vr};
 use crate::breaker::{AdvanceError, Breaker, BuildError, Event, Params};
 use crate::mbd::model_file::ModelFile;
+use builds::Built;
 use std::path::Path;
 use std::sync::Arc;
 
@@ -47,8 +49,13 @@ pub fn load_model(
     match resources {
         Some(dir) if dir.join(MODEL_FILE).is_file() => {
             let path = dir.join(MODEL_FILE);
-            let m = ModelFile::load(&path.to_string_lossy())
+            let mut m = ModelFile::load(&path.to_string_lossy())
                 .map_err(|e| bad(format!("mechanism model {}: {e}", path.display())))?;
+            if builds::shareable(&m) {
+                // the directory resolves superelement files only: without them the model is the
+                // same wherever the FMU was unpacked, and its builds are shared (`builds`)
+                m.base_dir = None;
+            }
             Ok((Arc::new(m), None))
         }
         other => {
@@ -151,10 +158,10 @@ pub struct Simulation {
     breaker: Breaker,
     /// `params` changed since `breaker` was built.
     dirty: bool,
-    /// The breaker as last built, before any step, with the parameters it was built from: a build
-    /// from the same parameters is a copy of it (a build is deterministic, and takes some 0.1 s:
-    /// the calibration, the settled start state and the thermal release point). Shared by copies.
-    built: Option<Arc<Built>>,
+    /// The breaker as this instance last built or copied it, before any step, with the parameters
+    /// it was built from: a build from the same parameters is a copy of it ([`builds`]). Shared by
+    /// copies of the instance.
+    built: Arc<Built>,
     /// The phase of the instance.
     phase: Phase,
     /// Current time, s.
@@ -165,32 +172,6 @@ pub struct Simulation {
     terminated: bool,
     /// Time up to which the last doStep succeeded, s.
     last_successful_time: f64,
-}
-
-/// A freshly built breaker and the bits of the parameter values it was built from (table order).
-/// The breaker sits behind a lock: it is only ever copied, but its scratch buffers are `RefCell`s,
-/// and copies of a simulation that share it may live on other threads.
-#[derive(Debug)]
-struct Built {
-    params: Vec<u64>,
-    breaker: std::sync::Mutex<Breaker>,
-}
-
-impl Built {
-    fn new(params: Vec<u64>, breaker: Breaker) -> Arc<Self> {
-        Arc::new(Self {
-            params,
-            breaker: std::sync::Mutex::new(breaker),
-        })
-    }
-
-    /// A copy of the breaker, if it was built from `params` (and no copy panicked).
-    fn copy_for(&self, params: &[u64]) -> Option<Breaker> {
-        if self.params != params {
-            return None;
-        }
-        self.breaker.lock().ok().map(|b| b.clone())
-    }
 }
 
 /// Relative tolerance on comparing communication points with the internal time.
@@ -206,17 +187,13 @@ impl Simulation {
     }
 
     /// A new instance of `model` with default parameters at t = 0, its breaker a copy of `built`'s
-    /// when that was built from the default parameters (built from scratch otherwise).
-    fn with_defaults(model: Arc<ModelFile>, built: Option<Arc<Built>>) -> Result<Self, CosimError> {
+    /// or of the process's build of the defaults when there is one ([`builds`]), built otherwise.
+    fn with_defaults(
+        model: Arc<ModelFile>,
+        built: Option<&Arc<Built>>,
+    ) -> Result<Self, CosimError> {
         let params = Params::default();
-        let key = parameter_bits(&params);
-        let (breaker, built) = match built.as_ref().and_then(|b| b.copy_for(&key)) {
-            Some(b) => (b, built),
-            None => {
-                let b = Breaker::new(params.clone(), &model).map_err(CosimError::Build)?;
-                (b.clone(), Some(Built::new(key, b)))
-            }
-        };
+        let (breaker, built) = obtain(&model, &params, built)?;
         Ok(Self {
             model,
             params,
@@ -312,17 +289,8 @@ impl Simulation {
     /// [`CosimError::Build`] when the parameters do not give a valid model.
     pub fn rebuild_if_dirty(&mut self) -> Result<(), CosimError> {
         if self.dirty {
-            let key = self.parameter_bits();
-            let copy = self.built.as_ref().and_then(|built| built.copy_for(&key));
-            let mut b = match copy {
-                Some(b) => b,
-                None => {
-                    let b = Breaker::new(self.params.clone(), &self.model)
-                        .map_err(CosimError::Build)?;
-                    self.built = Some(Built::new(key, b.clone()));
-                    b
-                }
-            };
+            let (mut b, built) = obtain(&self.model, &self.params, Some(&self.built))?;
+            self.built = built;
             // the inputs set before the build (the current, and its slope for the first step) carry over
             b.state.current = self.breaker.state.current;
             b.state.current_derivative = self.breaker.state.current_derivative;
@@ -341,6 +309,18 @@ impl Simulation {
         self.rebuild_if_dirty()?;
         self.phase = Phase::Stepping;
         Ok(())
+    }
+
+    /// The operation check of the instantaneous release ([`Breaker::instantaneous_release_check`])
+    /// on the breaker as built from the present parameters, before any step (whatever this instance
+    /// did since): made once per build and kept with it (the module `cosim::builds`).
+    ///
+    /// # Errors
+    /// [`CosimError::Build`] when the parameters changed since the last build and do not give a valid
+    /// model; the inner result is the check's.
+    pub fn release_check(&mut self) -> Result<Result<Option<f64>, AdvanceError>, CosimError> {
+        self.rebuild_if_dirty()?;
+        Ok(self.built.release_check())
     }
 
     /// Reads a variable.
@@ -565,19 +545,37 @@ impl Simulation {
     /// # Errors
     /// [`CosimError::Build`] never for a model that instantiated (the defaults built then).
     pub fn reset(&mut self) -> Result<(), CosimError> {
-        *self = Self::with_defaults(self.model.clone(), self.built.clone())?;
+        *self = Self::with_defaults(self.model.clone(), Some(&self.built))?;
         Ok(())
-    }
-
-    /// The bits of [`Simulation::parameter_values`]: equal bits, the same build.
-    fn parameter_bits(&self) -> Vec<u64> {
-        parameter_bits(&self.params)
     }
 
     /// All parameter values in table order (for serialization).
     fn parameter_values(&self) -> Vec<f64> {
         parameter_values(&self.params)
     }
+}
+
+/// A breaker of `model` at `params`, and the build it is a copy of: a copy of `own` (an instance's
+/// last build) or of the process's build when either is of these parameters, else a new build, which
+/// the process then keeps ([`builds`]).
+///
+/// # Errors
+/// [`CosimError::Build`] when the parameters do not give a valid model.
+fn obtain(
+    model: &Arc<ModelFile>,
+    params: &Params,
+    own: Option<&Arc<Built>>,
+) -> Result<(Breaker, Arc<Built>), CosimError> {
+    let key = parameter_bits(params);
+    for built in own.cloned().into_iter().chain(builds::find(model, &key)) {
+        if let Some(b) = built.copy_for(model, &key) {
+            return Ok((b, built));
+        }
+    }
+    let b = Breaker::new(params.clone(), model).map_err(CosimError::Build)?;
+    let built = Built::new(model.clone(), key, b.clone());
+    builds::keep(&built);
+    Ok((b, built))
 }
 
 /// The parameter values of `params` in table order.
@@ -620,8 +618,8 @@ mod tests {
 
     #[test]
     fn a_reset_instance_is_a_new_one_bit_for_bit() {
-        // reset after a run at the default parameters (the breaker a copy of the kept build) and
-        // after one at another setting (a new build of the defaults): the serialized state of a new
+        // reset after a run at the default parameters and after one at another setting (the
+        // breaker a copy of the instance's or the process's build): the serialized state of a new
         // instance, and the same run afterwards
         let mut fresh = sim();
         let mut a = sim();
@@ -637,6 +635,71 @@ mod tests {
         }
         assert_eq!(a.serialize(), fresh.serialize());
         assert_eq!(b.serialize(), fresh.serialize());
+    }
+
+    #[test]
+    fn another_instance_at_parameters_built_before_copies_that_build_bit_for_bit() {
+        // a setting no other test uses, so that this test's build is its own
+        let setting = |s: &mut Simulation| s.set_real(1002, 0.8125).unwrap();
+        let mut a = sim();
+        setting(&mut a);
+        a.exit_initialization().unwrap();
+        // another instance, its model loaded anew: the same build, copied
+        let mut b = sim();
+        setting(&mut b);
+        b.exit_initialization().unwrap();
+        assert!(!Arc::ptr_eq(&a.model, &b.model));
+        assert!(
+            Arc::ptr_eq(&a.built, &b.built),
+            "the second instance built anew"
+        );
+        // and a copy is what a new build gives: the same run from a breaker built for this test
+        let mut c = sim();
+        setting(&mut c);
+        c.breaker = Breaker::new(c.params.clone(), &c.model).unwrap();
+        c.dirty = false;
+        c.phase = Phase::Stepping;
+        for s in [&mut a, &mut b, &mut c] {
+            s.set_real(1, 400.0).unwrap();
+            s.do_step(0.0, 10.0).unwrap();
+        }
+        assert_eq!(a.serialize(), c.serialize());
+        assert_eq!(b.serialize(), c.serialize());
+    }
+
+    #[test]
+    fn the_kept_release_check_is_the_check_of_the_initialized_breaker() {
+        let mut s = sim();
+        s.set_real(1, 1234.0).unwrap();
+        s.exit_initialization().unwrap();
+        let kept = s.release_check().unwrap();
+        assert!(matches!(kept, Ok(Some(t)) if t > 0.0), "{kept:?}");
+        assert_eq!(kept, s.breaker().instantaneous_release_check());
+    }
+
+    #[test]
+    fn builds_are_shared_only_between_equal_models_that_read_no_files() {
+        let (model, _) = load_model(None).unwrap();
+        let defaults = Params::default();
+        let (_, first) = obtain(&model, &defaults, None).unwrap();
+        // another model: the same file with another gravity
+        let mut other = (*model).clone();
+        other.gravity[1] = -9.80;
+        let other = Arc::new(other);
+        let (_, second) = obtain(&other, &defaults, None).unwrap();
+        assert!(!Arc::ptr_eq(&first, &second));
+        assert!(builds::find(&other, &parameter_bits(&defaults)).is_some());
+        // a model with a superelement reads its matrices while it builds: never shared
+        let mut se = (*model).clone();
+        let spec = &mut se.flex_bodies[0].spec;
+        spec.superelement = Some(crate::flex::SuperelementSpec {
+            mass: "arm_m.mtx".into(),
+            stiffness: "arm_k.mtx".into(),
+            skew_mass: None,
+            nodes: vec![[0.0, 0.0], [0.04, 0.0]],
+        });
+        assert!(!builds::shareable(&se));
+        assert!(builds::find(&Arc::new(se), &parameter_bits(&defaults)).is_none());
     }
 
     #[test]

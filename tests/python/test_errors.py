@@ -174,8 +174,8 @@ def test_a_main_spring_that_snaps_the_flexible_toggle_through_is_refused_with_th
     # 97600 N/m (97500 settles, 98000 does not: `flextrip settle` of the model file). The static solver
     # stalls where the static stiffness has a negative eigenvalue in the knee mode, shared by both links,
     # and says so ("no static equilibrium found" and the residuals alone before). The rigid links cannot
-    # shorten: the rigid mechanism settles with the same spring (and trips at 1.2 Ii 4.068 ms into scenario
-    # (b), `scripts/doe_sweep.py`)
+    # shorten: the rigid mechanism settles with the same spring (and trips at 1.2 Ii 4.067 ms into scenario
+    # (b): `scripts/doe_sweep.py --param spring.main.stiffness=100000 --variant rigid`, session 27)
     s = make_slave()
     text = refused_at_initialization(s, vrs, {"spring.main.stiffness": 100000.0}, "no static equilibrium found",
                                      "negative eigenvalue", "`upper_link`", "`lower_link`", "snaps through")

@@ -198,13 +198,14 @@ pub extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
             inst.state = State::StepComplete;
             let report = inst.sim.breaker().mechanism().mode_resolution();
             inst.log(fmi2Status::fmi2OK, Category::Model, &report);
+            let check = inst.sim.release_check()?;
             let b = inst.sim.breaker();
             let ii = b.params().ii();
             let what = format!(
                 "{RELEASE_CHECK_MULTIPLE} Ii = {:.0} A rms (50 Hz, from a current zero)",
                 RELEASE_CHECK_MULTIPLE * ii
             );
-            match b.instantaneous_release_check() {
+            match check {
                 Ok(Some(t)) => {
                     let when = if t <= RELEASE_CHECK_FIRST_CYCLE {
                         String::new()
