@@ -11,15 +11,17 @@ falls on both alike), which makes, one after the other:
 
 An instance with parameters the process has built before copies that build (the FMU keeps the last
 few builds of the process); an instance with other parameters builds them at the end of its
-initialization. Reported per FMU: the medians over the passes of each instance's median time, split
-into fmi2Instantiate and the rest (setup, parameters, initialization), and the process's resident
-memory after it. Progress goes to stderr, the results to stdout.
+initialization. Reported per FMU and parameter set: the first instance at the set and the median of
+the later ones, each the median over the passes, split into fmi2Instantiate and the rest (setup,
+parameters, initialization); and the process's resident memory at the end. Progress goes to stderr,
+the results to stdout.
 
     .venv/bin/python scripts/bench_instantiate.py [--passes 3] [--repeats 5] [--fmu A --fmu B ...]
 """
 import argparse
 import json
 import pathlib
+import shutil
 import statistics
 import subprocess
 import sys
@@ -66,24 +68,28 @@ def child(fmu: str, repeats: int) -> dict:
         f.freeInstance()
         return t1 - t0, t2 - t1
 
-    times = {"first (defaults)": [timed({})]}
+    times = {"first of the process (defaults)": [timed({})]}
     for label, params in SETS.items():
-        times[label] = [timed(params) for _ in range(repeats)]
-    return {"times": times, "resident MiB": resident_mib()}
+        runs = [timed(params) for _ in range(repeats)]
+        times[f"{label}: first"] = runs[:1]
+        times[f"{label}: later"] = runs[1:]
+    out = {"times": times, "resident MiB": resident_mib()}
+    shutil.rmtree(pkg.unzipdir, ignore_errors=True)
+    return out
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--passes", type=int, default=3, help="fresh processes per FMU (default 3)")
-    ap.add_argument("--repeats", type=int, default=5, help="instances per parameter set (default 5)")
+    ap.add_argument("--repeats", type=int, default=5, help="instances per parameter set, at least 2 (default 5)")
     ap.add_argument("--fmu", action="append", help=f"FMU to measure (repeatable; default {DEFAULT_FMU})")
     ap.add_argument("--child", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.child:
         print(json.dumps(child(args.child, args.repeats)))
         return
-    if args.passes < 1 or args.repeats < 1:
-        ap.error("--passes and --repeats must be at least 1")
+    if args.passes < 1 or args.repeats < 2:
+        ap.error("--passes must be at least 1 and --repeats at least 2")
     fmus = args.fmu or [str(DEFAULT_FMU)]
     for f in fmus:
         if not pathlib.Path(f).is_file():
@@ -99,16 +105,16 @@ def main():
             runs[f].append(json.loads(p.stdout))
             print(f"[bench] pass {k + 1}/{args.passes}, {f}: {time.perf_counter() - t0:.1f} s",
                   file=sys.stderr, flush=True)
-    print(f"making an instance ready to step, medians over {args.passes} process(es) of each one's median "
-          f"of {args.repeats} (the first instance: one)")
+    print(f"making an instance ready to step: medians over {args.passes} process(es); \"later\" is each "
+          f"process's median of {args.repeats - 1} instances")
     for f in fmus:
         print(f"\n{f}")
-        print(f"  {'instance':44} {'fmi2Instantiate':>16} {'setup to exit':>14} {'total':>10}")
+        print(f"  {'instance':54} {'fmi2Instantiate':>16} {'setup to exit':>14} {'total':>10}")
         for label in runs[f][0]["times"]:
             inst = statistics.median(statistics.median(t[0] for t in r["times"][label]) for r in runs[f])
             rest = statistics.median(statistics.median(t[1] for t in r["times"][label]) for r in runs[f])
             total = statistics.median(statistics.median(sum(t) for t in r["times"][label]) for r in runs[f])
-            print(f"  {label:44} {inst * 1e3:13.1f} ms {rest * 1e3:11.1f} ms {total * 1e3:7.1f} ms")
+            print(f"  {label:54} {inst * 1e3:13.1f} ms {rest * 1e3:11.1f} ms {total * 1e3:7.1f} ms")
         mem = statistics.median(r["resident MiB"] for r in runs[f])
         print(f"  resident memory of the process at the end: {mem:.1f} MiB")
 
