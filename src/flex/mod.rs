@@ -19,6 +19,8 @@
 //!    ground-frame point force, [`ProjectedLoad::add_generalized_force`] for body-fixed patterns
 //!    precomputed by [`ReducedBody::project_nodal_load`] from [`BeamModel::point_load`],
 //!    [`BeamModel::distributed_load`] or [`BeamModel::thermal_curvature_load`]).
+//!    [`FlatBody`] gives the mass matrix, quadratic-velocity and elastic forces again, bit for bit,
+//!    at a coordinate count fixed at compile time ([`FIXED_SIZES`]): the multibody engine's form.
 //! 4. Geometric stiffening: add `K_geo q` to the modal stiffness forces, with `K_geo` from
 //!    [`GeometricStiffness::assemble`] (`body.geometric`) for the current spin rate, frame
 //!    acceleration and end forces.
@@ -48,6 +50,7 @@ mod eigen;
 mod element;
 mod error;
 mod fe;
+mod fixed;
 mod geometric;
 mod invariants;
 mod loads;
@@ -65,6 +68,7 @@ pub use eigen::{GeneralizedEigen, generalized_eigen};
 pub use element::Section;
 pub use error::FlexError;
 pub use fe::{BeamElement, BeamModel, dofs_of_nodes};
+pub use fixed::{FIXED_SIZES, FlatBody};
 pub use geometric::{GeometricStiffness, NodeForceStiffness, UnitLoad, unit_geometric_stiffness};
 pub use invariants::Invariants;
 pub use loads::ProjectedLoad;

@@ -196,6 +196,32 @@ pub fn block_times<'a>(
     }
 }
 
+/// [`block_times`] for a block of NB columns held as arrays (`cols[c][r]`: row r of column c), the
+/// same partial sums bit for bit. They are kept slot by slot (the four residues of the column index,
+/// then the columns past the last full group of four), so that each column adds into one slot with a
+/// loop of constant length, which the compiler unrolls.
+pub fn block_times_fixed<const NB: usize>(
+    n: usize,
+    first: usize,
+    cols: &[[f64; NB]; NB],
+    a: &[f64],
+    out: &mut [f64],
+) {
+    let full = n - n % 4;
+    let mut acc = [[0.0; NB]; 5];
+    for (c, col) in cols.iter().enumerate() {
+        let j = first + c;
+        let slot = if j < full { j % 4 } else { 4 };
+        let aj = a[j];
+        for (s, x) in acc[slot].iter_mut().zip(col) {
+            *s += x * aj;
+        }
+    }
+    for (r, o) in out[..NB].iter_mut().enumerate() {
+        *o = (acc[0][r] + acc[1][r]) + (acc[2][r] + acc[3][r]) + acc[4][r];
+    }
+}
+
 /// A planar multibody problem in the form of Eq. (6)-(8).
 pub trait MbsProblem {
     /// Number of generalized coordinates n_q.
@@ -299,6 +325,7 @@ mod tests {
 
     #[test]
     fn block_times_is_row_dot_bit_for_bit() {
+        // (and block_times_fixed is block_times for the 7 x 7 blocks of four-mode bodies)
         // random blocks (seeded LCG) of 1 to 20 rows at every offset of n = 13 and n = 54: the
         // block read by columns gives each row's row_dot exactly, also where the block straddles
         // the last full group of four and above the 16 rows of the column-wise path
@@ -315,6 +342,16 @@ mod tests {
                         (0..nb).map(|_| (0..nb).map(|_| rnd()).collect()).collect();
                     let mut out = vec![0.0; nb];
                     block_times(n, first, nb, |c| &cols[c], &a, &mut out);
+                    if nb == 7 {
+                        let fixed: [[f64; 7]; 7] =
+                            std::array::from_fn(|c| std::array::from_fn(|r| cols[c][r]));
+                        let mut o = [0.0; 7];
+                        block_times_fixed(n, first, &fixed, &a, &mut o);
+                        assert!(
+                            o.iter().zip(&out).all(|(x, y)| x.to_bits() == y.to_bits()),
+                            "fixed, n {n} first {first}"
+                        );
+                    }
                     for (r, x) in out.iter().enumerate() {
                         let want = row_dot(n, first..first + nb, |j| cols[j - first][r] * a[j]);
                         assert_eq!(

@@ -9,9 +9,10 @@ use super::force::{ForceCallback, ForceElement};
 use super::joint::{Constraint, ConstraintKind, Row};
 use super::pair::PairMap;
 use super::problem::{
-    ConstraintEval, Direction, EventResponse, MbsProblem, Topology, block_times, row_dot,
+    ConstraintEval, Direction, EventResponse, MbsProblem, Topology, block_times, block_times_fixed,
+    row_dot,
 };
-use crate::flex::ReducedBody;
+use crate::flex::{FlatBody, ReducedBody};
 use crate::math::{DMat, Mat2, Vec2, cross, perp, rot};
 use std::cell::RefCell;
 use std::sync::Arc;
@@ -34,6 +35,9 @@ pub struct FlexPart {
     /// change once the body is added, and copying its matrices and node shapes took about 2 us per
     /// body, a third of a copy of the breaker (an FMU state).
     pub reduced: std::sync::Arc<ReducedBody>,
+    /// Flat copies of `reduced`'s invariants for the fixed-size kernels, made when the body is added
+    /// (shared like it; so `reduced` must not be replaced at all).
+    flat: std::sync::Arc<FlatBody>,
     /// Whether the geometric stiffness is applied.
     pub geometric_stiffening: bool,
     /// Constant axial forces of the body's preload cases, N (missing ones are zero).
@@ -52,6 +56,50 @@ struct FlexWork {
     m: DMat,
     kg: DMat,
     f: Vec<f64>,
+}
+
+/// `f::<NB>(args)` for a coordinate count `nb` in [`crate::flex::FIXED_SIZES`] (then true), nothing
+/// for another (false): the dispatch to the fixed-size kernels of the flexible bodies.
+macro_rules! fixed_size {
+    ($nb:expr, $f:ident($($arg:expr),*)) => {
+        match $nb {
+            4 => { $f::<4>($($arg),*); true }
+            5 => { $f::<5>($($arg),*); true }
+            6 => { $f::<6>($($arg),*); true }
+            7 => { $f::<7>($($arg),*); true }
+            8 => { $f::<8>($($arg),*); true }
+            9 => { $f::<9>($($arg),*); true }
+            10 => { $f::<10>($($arg),*); true }
+            11 => { $f::<11>($($arg),*); true }
+            _ => false,
+        }
+    };
+}
+
+/// `out[i..i + NB]` = the mass block times `a` of the flexible body with coordinates `i..i + NB`
+/// of `q` (as the generic path of [`MbsProblem::mass_times`], bit for bit).
+fn flex_mass_times<const NB: usize>(
+    flat: &FlatBody,
+    n: usize,
+    i: usize,
+    q: &[f64],
+    a: &[f64],
+    out: &mut [f64],
+) {
+    let mut cols = [[0.0; NB]; NB];
+    flat.mass_columns::<NB>(q[i + 2], &q[i + 3..i + NB], &mut cols);
+    block_times_fixed::<NB>(n, i, &cols, a, &mut out[i..i + NB]);
+}
+
+/// The quadratic-velocity forces of the flexible body at its coordinates `qb` and rates `vb` into
+/// `out[..NB]`.
+fn flex_velocity_forces<const NB: usize>(flat: &FlatBody, qb: &[f64], vb: &[f64], out: &mut [f64]) {
+    flat.quadratic_velocity_forces::<NB>(qb[2], vb[2], &qb[3..], &vb[3..], out);
+}
+
+/// The elastic and damping forces of the flexible body into `out[..NB - 3]`.
+fn flex_elastic_forces<const NB: usize>(flat: &FlatBody, qb: &[f64], vb: &[f64], out: &mut [f64]) {
+    flat.elastic_forces::<NB>(&qb[3..], &vb[3..], out);
 }
 
 impl FlexPart {
@@ -258,6 +306,7 @@ impl System {
         let body = self.bodies.len() - 1;
         self.flex.push(FlexPart {
             body,
+            flat: std::sync::Arc::new(FlatBody::new(&reduced)),
             reduced: std::sync::Arc::new(reduced),
             geometric_stiffening,
             preload_forces,
@@ -530,11 +579,15 @@ impl System {
         let body = &p.reduced;
         let mut w = p.work.borrow_mut();
         let w = &mut *w;
-        body.quadratic_velocity_forces(qb[2], vb[2], &qb[3..], &vb[3..], &mut w.f);
+        if !fixed_size!(3 + k, flex_velocity_forces(&p.flat, qb, vb, &mut w.f)) {
+            body.quadratic_velocity_forces(qb[2], vb[2], &qb[3..], &vb[3..], &mut w.f);
+        }
         for (o, x) in f[i..i + 3 + k].iter_mut().zip(&w.f) {
             *o += x;
         }
-        body.elastic_forces(&qb[3..], &vb[3..], &mut w.f[..k]);
+        if !fixed_size!(3 + k, flex_elastic_forces(&p.flat, qb, vb, &mut w.f)) {
+            body.elastic_forces(&qb[3..], &vb[3..], &mut w.f[..k]);
+        }
         for (o, x) in f[i + 3..i + 3 + k].iter_mut().zip(&w.f[..k]) {
             *o += x;
         }
@@ -752,6 +805,11 @@ impl MbsProblem for System {
         let n = self.n_q();
         for (k, b) in self.bodies.iter().enumerate() {
             let i = self.body_dofs[k];
+            if let Some(p) = self.flex_part(k)
+                && fixed_size!(3 + p.modes(), flex_mass_times(&p.flat, n, i, q, a, out))
+            {
+                continue;
+            }
             let flex = self.with_flex_mass(k, q, |nb, block| {
                 block_times(
                     n,
