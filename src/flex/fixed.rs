@@ -12,7 +12,7 @@
 //! code for the others.
 
 use super::body::{ReducedBody, dotv};
-use crate::math::{Vec2, perp, rot};
+use crate::math::{Mat2, Vec2, perp, rot};
 
 /// Coordinate counts 3 + k with a fixed-size kernel (k = 1 to 8 modes).
 pub const FIXED_SIZES: std::ops::RangeInclusive<usize> = 4..=11;
@@ -133,13 +133,14 @@ impl FlatBody {
         }
     }
 
-    /// [`ReducedBody::quadratic_velocity_forces`] at NB = 3 + k coordinates into `out[..NB]`.
+    /// [`ReducedBody::quadratic_velocity_forces`] at NB = 3 + k coordinates into `out[..NB]`, with
+    /// the frame rotation `a` = A(theta) given (the engine has it from the body's markers).
     ///
     /// # Panics
     /// When NB is not 3 + k, or a slice is shorter than its k (or NB) entries.
     pub fn quadratic_velocity_forces<const NB: usize>(
         &self,
-        theta: f64,
+        a: Mat2,
         theta_dot: f64,
         q: &[f64],
         q_dot: &[f64],
@@ -153,7 +154,7 @@ impl FlatBody {
             &self.modal_first_moment[1][..k],
         );
         let ebar_qd = Vec2::new(dotv(mfm0, q_dot), dotv(mfm1, q_dot));
-        let fr = rot(theta)
+        let fr = a
             * (self.first_moment(k, q) * theta_dot * theta_dot - perp(ebar_qd) * (2.0 * theta_dot));
         out[0] = fr.x;
         out[1] = fr.y;
@@ -221,7 +222,7 @@ mod tests {
         }
         let (mut a, mut b) = (vec![0.0; NB], vec![0.0; NB]);
         body.quadratic_velocity_forces(theta, theta_dot, &q, &qd, &mut a);
-        flat.quadratic_velocity_forces::<NB>(theta, theta_dot, &q, &qd, &mut b);
+        flat.quadratic_velocity_forces::<NB>(rot(theta), theta_dot, &q, &qd, &mut b);
         assert!(same_bits(&a, &b), "k = {k}: {a:?} against {b:?}");
         body.elastic_forces(&q, &qd, &mut a[..k]);
         flat.elastic_forces::<NB>(&q, &qd, &mut b[..k]);

@@ -154,20 +154,14 @@ impl Marker {
                 let m = f.rotation.len();
                 let (qm, vm) = (&q[k + 3..k + 3 + m], &v[k + 3..k + 3 + m]);
                 // the six modal sums in one pass, each in the order (and from the -0.0) of
-                // `Iterator::sum`: translation x, y and slope against q and q_dot
-                let mut s = [-0.0; 6];
-                let shape = f.translation[0]
-                    .iter()
-                    .zip(&f.translation[1])
-                    .zip(&f.rotation);
-                for (((tx, ty), r), (qj, vj)) in shape.zip(qm.iter().zip(vm)) {
-                    s[0] += tx * qj;
-                    s[1] += ty * qj;
-                    s[2] += tx * vj;
-                    s[3] += ty * vj;
-                    s[4] += r * qj;
-                    s[5] += r * vj;
-                }
+                // `Iterator::sum`: translation x, y and slope against q and q_dot (unrolled for the
+                // default four modes)
+                let t = &f.translation;
+                let s = if m == 4 && t[0].len() == 4 && t[1].len() == 4 {
+                    modal_sums(&t[0][..4], &t[1][..4], &f.rotation[..4], &qm[..4], &vm[..4])
+                } else {
+                    modal_sums(&t[0], &t[1], &f.rotation, qm, vm)
+                };
                 let u = self.point + Vec2::new(s[0], s[1]);
                 let udot = a * Vec2::new(s[2], s[3]);
                 let w = a * u;
@@ -187,4 +181,21 @@ impl Marker {
             }
         }
     }
+}
+
+/// The six modal sums of a flexible marker (see [`Marker::eval_with`]) over the shortest of the
+/// slices, as zipped iterators would.
+#[inline(always)]
+fn modal_sums(tx: &[f64], ty: &[f64], r: &[f64], qm: &[f64], vm: &[f64]) -> [f64; 6] {
+    let mut s = [-0.0; 6];
+    let shape = tx.iter().zip(ty).zip(r);
+    for (((tx, ty), r), (qj, vj)) in shape.zip(qm.iter().zip(vm)) {
+        s[0] += tx * qj;
+        s[1] += ty * qj;
+        s[2] += tx * vj;
+        s[3] += ty * vj;
+        s[4] += r * qj;
+        s[5] += r * vj;
+    }
+    s
 }

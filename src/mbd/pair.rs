@@ -203,9 +203,10 @@ impl Local {
 pub struct PairMap<'a> {
     m: [&'a Marker; 2],
     s: [MarkerState; 2],
-    /// The first [`CACHED_MODES`] modal columns of each side, computed once: every scatter
-    /// (and each row and column of the matrix scatters) goes over them again.
-    modal: [[[f64; 3]; CACHED_MODES]; 2],
+    /// The columns of each side: its three frame columns (the unit vectors) and its first
+    /// [`CACHED_MODES`] modal columns, computed once: every scatter (and each row and column of the
+    /// matrix scatters) goes over them again.
+    cols: [[[f64; 3]; 3 + CACHED_MODES]; 2],
 }
 
 /// Modal columns per marker kept in a [`PairMap`] (the default mechanism's bodies have 4 to 7
@@ -216,16 +217,18 @@ impl<'a> PairMap<'a> {
     /// The map for markers `mi`, `mj` evaluated at `si`, `sj`.
     #[must_use]
     pub fn new(mi: &'a Marker, si: MarkerState, mj: &'a Marker, sj: MarkerState) -> Self {
-        let mut modal = [[[0.0; 3]; CACHED_MODES]; 2];
+        let mut cols = [[[0.0; 3]; 3 + CACHED_MODES]; 2];
         for (k, (m, s)) in [(mi, &si), (mj, &sj)].into_iter().enumerate() {
-            for (j, col) in modal[k].iter_mut().enumerate().take(m.modes()) {
+            let (frame, modal) = cols[k].split_at_mut(3);
+            frame.copy_from_slice(&[[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
+            for (j, col) in modal.iter_mut().enumerate().take(m.modes()) {
                 *col = m.modal_column(s, j);
             }
         }
         Self {
             m: [mi, mj],
             s: [si, sj],
-            modal,
+            cols,
         }
     }
 
@@ -245,13 +248,11 @@ impl<'a> PairMap<'a> {
     fn columns(&self, k: usize) -> impl Iterator<Item = (usize, [f64; 3])> + '_ {
         let m = self.m[k];
         let n = if m.body.is_some() { 3 + m.modes() } else { 0 };
+        let cols = &self.cols[k];
         (0..n).map(move |c| {
-            let col = match c {
-                0 => [1.0, 0.0, 0.0],
-                1 => [0.0, 1.0, 0.0],
-                2 => [0.0, 0.0, 1.0],
-                _ if c - 3 < CACHED_MODES => self.modal[k][c - 3],
-                _ => m.modal_column(&self.s[k], c - 3),
+            let col = match cols.get(c) {
+                Some(col) => *col,
+                None => m.modal_column(&self.s[k], c - 3),
             };
             (m.first_dof + c, col)
         })

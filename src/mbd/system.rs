@@ -91,10 +91,16 @@ fn flex_mass_times<const NB: usize>(
     block_times_fixed::<NB>(n, i, &cols, a, &mut out[i..i + NB]);
 }
 
-/// The quadratic-velocity forces of the flexible body at its coordinates `qb` and rates `vb` into
-/// `out[..NB]`.
-fn flex_velocity_forces<const NB: usize>(flat: &FlatBody, qb: &[f64], vb: &[f64], out: &mut [f64]) {
-    flat.quadratic_velocity_forces::<NB>(qb[2], vb[2], &qb[3..], &vb[3..], out);
+/// The quadratic-velocity forces of the flexible body at its coordinates `qb` and rates `vb`, frame
+/// rotation `a` = A(qb[2]), into `out[..NB]`.
+fn flex_velocity_forces<const NB: usize>(
+    flat: &FlatBody,
+    a: Mat2,
+    qb: &[f64],
+    vb: &[f64],
+    out: &mut [f64],
+) {
+    flat.quadratic_velocity_forces::<NB>(a, vb[2], &qb[3..], &vb[3..], out);
 }
 
 /// The elastic and damping forces of the flexible body into `out[..NB - 3]`.
@@ -572,14 +578,15 @@ impl System {
     }
 
     /// Gravity, quadratic-velocity, elastic, damping and geometric-stiffness forces of body `p`.
-    fn add_flex_forces(&self, p: &FlexPart, q: &[f64], v: &[f64], f: &mut [f64]) {
+    /// (`a`: the body's frame rotation A(theta), of [`System::frames_at`].)
+    fn add_flex_forces(&self, p: &FlexPart, q: &[f64], v: &[f64], a: Mat2, f: &mut [f64]) {
         let i = self.body_dofs[p.body];
         let k = p.modes();
         let (qb, vb) = (&q[i..i + 3 + k], &v[i..i + 3 + k]);
         let body = &p.reduced;
         let mut w = p.work.borrow_mut();
         let w = &mut *w;
-        if !fixed_size!(3 + k, flex_velocity_forces(&p.flat, qb, vb, &mut w.f)) {
+        if !fixed_size!(3 + k, flex_velocity_forces(&p.flat, a, qb, vb, &mut w.f)) {
             body.quadratic_velocity_forces(qb[2], vb[2], &qb[3..], &vb[3..], &mut w.f);
         }
         for (o, x) in f[i..i + 3 + k].iter_mut().zip(&w.f) {
@@ -593,7 +600,6 @@ impl System {
         }
         // gravity on the deformed body (the frame-origin translation part is added with the rigid
         // bodies): theta from the first moment, q from E_bar
-        let a = rot(qb[2]);
         f[i + 2] += cross(a * body.first_moment(&qb[3..]), self.gravity);
         let inv = &body.invariants;
         for j in 0..k {
@@ -835,10 +841,10 @@ impl MbsProblem for System {
             f[i] += b.mass * self.gravity.x;
             f[i + 1] += b.mass * self.gravity.y;
         }
-        for p in &self.flex {
-            self.add_flex_forces(p, q, v, f);
-        }
         let fr = self.frames_at(q);
+        for p in &self.flex {
+            self.add_flex_forces(p, q, v, fr[p.body], f);
+        }
         let state = |i: usize| self.marker_state(&fr, i, q, v);
         for fe in &self.forces {
             fe.add_with(&self.markers, &self.body_dofs, t, &state, v, f, None);
