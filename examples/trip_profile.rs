@@ -144,11 +144,13 @@ fn run() -> Result<(), String> {
         t * 1e3
     );
     println!(
-        "  steps {}, rejected {}, Newton iterations {}, Newton matrix builds {}, events {}",
+        "  steps {}, rejected {}, Newton iterations {}, Newton matrix builds {} ({} refactorized \
+         in the kept order), events {}",
         end.steps - base.steps,
         end.rejected_steps - base.rejected_steps,
         end.newton_iterations - base.newton_iterations,
         end.jacobian_evaluations - base.jacobian_evaluations,
+        end.refactorizations - base.refactorizations,
         end.events - base.events
     );
     // FNV-1a over the serialized state after the 800 doSteps (the FMU state's bytes): equal digests
@@ -160,6 +162,19 @@ fn run() -> Result<(), String> {
             (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
         });
     println!("  digest of the final state {digest:016x}");
+    // and over the integrator's q, v, a, a~ and multipliers alone: the same when a change leaves the
+    // trajectory as it was but stores something else (the factorization's layout, a counter)
+    let ms = s.breaker().mechanism_state();
+    let motion = ms.integrator.as_ref().map_or(0, |st| {
+        [&st.q, &st.v, &st.a, &st.a_aux, &st.lambda]
+            .iter()
+            .flat_map(|x| x.iter())
+            .flat_map(|x| x.to_bits().to_le_bytes())
+            .fold(0xcbf2_9ce4_8422_2325_u64, |h, b| {
+                (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+            })
+    });
+    println!("  digest of the final motion {motion:016x}");
     let mut walls: Vec<f64> = rows.iter().map(|r| r.wall).collect();
     walls.sort_by(f64::total_cmp);
     let mean = walls.iter().sum::<f64>() / walls.len() as f64;

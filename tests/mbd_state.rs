@@ -70,3 +70,41 @@ fn a_state_without_the_multipliers_history_is_restored_without_it() {
     let mut integ = Integrator::new(&mut sys, model.settings.clone()).unwrap();
     assert!(integ.set_state(bad).is_err());
 }
+
+#[test]
+fn a_state_with_malformed_factors_is_refused() {
+    // the reused Newton matrix's factors come from outside with a state: a permutation that is not
+    // one, a column beyond the matrix or a row without its diagonal would index out of the solve or
+    // the refactorization, so such a state is refused and the integrator keeps its own
+    let (saved, _) = continue_to("andrews", None, 0.01, 0.01);
+    assert!(saved.newton.valid && saved.newton.lu.is_factored());
+    let model = common::model("andrews");
+    let mut sys = model.build().unwrap();
+    let mut integ = Integrator::new(&mut sys, model.settings.clone()).unwrap();
+    let own = integ.state().clone();
+    let mut broken = Vec::new();
+    let mut bad = saved.clone();
+    bad.newton.lu.piv[0] = bad.newton.lu.piv[1];
+    broken.push(bad);
+    let mut bad = saved.clone();
+    let last = bad.newton.lu.cols.len() - 1;
+    bad.newton.lu.cols[last] = bad.newton.lu.n;
+    broken.push(bad);
+    let mut bad = saved.clone();
+    bad.newton.lu.dpos[2] = bad.newton.lu.start[3];
+    broken.push(bad);
+    let mut bad = saved.clone();
+    bad.newton.lu.vals.pop();
+    broken.push(bad);
+    for (k, bad) in broken.into_iter().enumerate() {
+        let err = integ.set_state(bad).unwrap_err().to_string();
+        assert!(err.contains("factors are malformed"), "{k}: {err}");
+        assert_eq!(
+            integ.state(),
+            &own,
+            "{k}: the integrator's own state is kept"
+        );
+    }
+    // and the saved state itself is accepted
+    integ.set_state(saved).unwrap();
+}

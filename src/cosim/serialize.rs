@@ -3,7 +3,7 @@
 //! ```text
 //! offset  size  field
 //! 0       8     magic "FLXTRIP\0"
-//! 8       4     format version (u32) = 2
+//! 8       4     format version (u32) = 3
 //! 12      32    SHA-256 of modelDescription.xml (a state of another interface is refused)
 //! 44      8     payload length n (u64)
 //! 52      n     payload: little-endian fields, see `write_payload`
@@ -25,7 +25,7 @@ use sha2::{Digest, Sha256};
 
 const MAGIC: &[u8; 8] = b"FLXTRIP\0";
 /// Version of the payload layout; bump on every change.
-pub const FORMAT_VERSION: u32 = 2;
+pub const FORMAT_VERSION: u32 = 3;
 const HEADER: usize = 8 + 4 + 32 + 8;
 
 fn fnv1a(bytes: &[u8]) -> u64 {

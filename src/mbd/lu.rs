@@ -4,37 +4,53 @@
 //! are small (tens of unknowns) and sparse: a hand-written factorization that walks the nonzero
 //! pattern is both the simplest and the fastest tool here. The factor and pattern buffers reach their
 //! size at the first factorization and are reused (no allocation afterwards unless the fill grows).
+//!
+//! The Newton matrix keeps its nonzero pattern from one build to the next far more often than not,
+//! and its values change little: [`Lu::refactor`] eliminates it again in the last factorization's
+//! pivot order, on that factorization's structure, when the pattern fits and the kept pivots pass a
+//! threshold test (the threshold partial pivoting of sparse LU codes; Duff, Erisman & Reid, Direct
+//! Methods for Sparse Matrices), and factors it anew otherwise. A refactorization costs about half
+//! a factorization: the scan of the dense matrix for its nonzeros and the multiply-adds remain, the
+//! pivot search and the pattern's bookkeeping go (`docs/mbd-benchmarks.md`, Session 30).
 
 use serde::{Deserialize, Serialize};
 
-/// An n x n factorization P A = L U (unit lower triangle implied) kept as the nonzeros of L and U,
-/// row by row. The matrices of the multibody engine are sparse (a body couples to a few joints and
+/// An n x n factorization P A = L U (unit lower triangle implied) kept row by row as the entries of
+/// its structure. The matrices of the multibody engine are sparse (a body couples to a few joints and
 /// force elements), so the solve costs nnz(L) + nnz(U) instead of n^2 and the elimination visits
 /// only the nonzeros of the pivot rows and columns.
+///
+/// The structure of row i (the row of A at `piv[i]`) is the set of columns where the elimination can
+/// make it nonzero: A's nonzeros and the fill of the pivots before it, closed under the elimination
+/// in this pivot order. Left of the diagonal are the multipliers of L, then U's diagonal and the rest
+/// of U's row. [`Lu::refactor`] eliminates a new matrix in the same order, on this structure, when
+/// its nonzeros lie inside it and the kept pivots stay large enough.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Lu {
     /// Dimension n (unknowns).
     pub n: usize,
     /// Row permutation: row k of the factors came from row `piv[k]` of A.
     pub piv: Vec<usize>,
-    /// Row i of the strict lower triangle of L is `l_col`/`l_val`[`l_start[i]..l_start[i + 1]]`.
-    pub l_start: Vec<usize>,
-    /// Column indices of the nonzeros of L.
-    pub l_col: Vec<usize>,
-    /// Values of the nonzeros of L (dimensionless ratios of entries of A).
-    pub l_val: Vec<f64>,
-    /// Row i of the strict upper triangle of U is `u_col`/`u_val`[`u_start[i]..u_start[i + 1]]`.
-    pub u_start: Vec<usize>,
-    /// Column indices of the nonzeros of U.
-    pub u_col: Vec<usize>,
-    /// Values of the nonzeros of U (units of the entries of A).
-    pub u_val: Vec<f64>,
-    /// Diagonal of U.
-    pub diag: Vec<f64>,
-    /// Scratch of the factorization.
+    /// Row i of the factors is `cols`/`vals`[`start[i]..start[i + 1]]`.
+    pub start: Vec<usize>,
+    /// Column indices of the structure, ascending within each row.
+    pub cols: Vec<usize>,
+    /// Values: L's multipliers left of the diagonal (dimensionless ratios of entries of A), U's
+    /// entries from the diagonal on (units of the entries of A); zero where the structure holds a
+    /// fill the values did not need.
+    pub vals: Vec<f64>,
+    /// Index in `cols`/`vals` of row i's diagonal (U's pivot).
+    pub dpos: Vec<usize>,
+    /// Scratch of the factorizations.
     #[serde(skip)]
     pattern: Pattern,
 }
+
+/// A kept pivot `u_kk` must be at least this fraction of every entry below it in its column (threshold
+/// partial pivoting; 0.1 is the customary value of sparse LU codes): it bounds the growth of an
+/// elimination step in the kept order by 1 + 1 / 0.1 instead of 2. Below it the matrix is factored
+/// anew with partial pivoting.
+pub const REFACTOR_THRESHOLD: f64 = 0.1;
 
 impl Lu {
     /// A zero factorization for an n x n system.
@@ -43,21 +59,63 @@ impl Lu {
         Self {
             n,
             piv: (0..n).collect(),
-            l_start: vec![0; n + 1],
-            l_col: Vec::new(),
-            l_val: Vec::new(),
-            u_start: vec![0; n + 1],
-            u_col: Vec::new(),
-            u_val: Vec::new(),
-            diag: vec![0.0; n],
+            start: vec![0; n + 1],
+            cols: Vec::new(),
+            vals: Vec::new(),
+            dpos: vec![0; n],
             pattern: Pattern::default(),
         }
     }
 
-    /// Number of stored nonzeros of L and U (diagonal included).
+    /// Number of stored entries of L and U (diagonal included, the structure's zeros too).
     #[must_use]
     pub fn nonzeros(&self) -> usize {
-        self.l_val.len() + self.u_val.len() + self.n
+        self.vals.len()
+    }
+
+    /// Whether the factors are those of [`Lu::new`] (none yet) or hold a factorization
+    /// ([`Lu::is_factored`]). A state read from outside is checked with this before it is used.
+    #[must_use]
+    pub fn is_well_formed(&self) -> bool {
+        let fresh = self.start.len() == self.n + 1
+            && self.start.iter().all(|&s| s == 0)
+            && self.cols.is_empty()
+            && self.vals.is_empty()
+            && self.dpos.len() == self.n
+            && self.piv.len() == self.n;
+        fresh || self.is_factored()
+    }
+
+    /// Whether the factors hold a factorization: `piv` a permutation, every row's columns
+    /// ascending and below n with its diagonal at `dpos`, the lengths consistent.
+    #[must_use]
+    pub fn is_factored(&self) -> bool {
+        let n = self.n;
+        if self.piv.len() != n
+            || self.start.len() != n + 1
+            || self.dpos.len() != n
+            || self.start[0] != 0
+            || self.start[n] != self.cols.len()
+            || self.vals.len() != self.cols.len()
+        {
+            return false;
+        }
+        let mut seen = vec![false; n];
+        for &p in &self.piv {
+            if p >= n || seen[p] {
+                return false;
+            }
+            seen[p] = true;
+        }
+        (0..n).all(|i| {
+            let (s, e) = (self.start[i], self.start[i + 1]);
+            s <= e
+                && e <= self.cols.len()
+                && (s..e).contains(&self.dpos[i])
+                && self.cols[self.dpos[i]] == i
+                && self.cols[s..e].windows(2).all(|w| w[0] < w[1])
+                && self.cols[s..e].iter().all(|&c| c < n)
+        })
     }
 
     /// Factor the row-major matrix `a` (n*n), which is overwritten (it serves as the elimination
@@ -70,7 +128,22 @@ impl Lu {
     /// both, and rows are exchanged in the permutation only. So the factors are bit-identical to the
     /// dense sweeps' (`matches_the_dense_sweeps_bit_for_bit`), at the cost of the pattern and the
     /// updates instead of n^2 / 2 reads per sweep.
+    ///
+    /// On failure the factors are those of [`Lu::new`] (no structure is kept for
+    /// [`Lu::refactor`]).
     pub fn factor(&mut self, a: &mut [f64]) -> Result<(), usize> {
+        let r = self.eliminate(a);
+        if r.is_err() {
+            self.start.fill(0);
+            self.cols.clear();
+            self.vals.clear();
+            self.pattern.plan.ready = false;
+        }
+        r
+    }
+
+    /// [`Lu::factor`] up to its clean-up after a failure.
+    fn eliminate(&mut self, a: &mut [f64]) -> Result<(), usize> {
         let n = self.n;
         let a = &mut a[..n * n];
         let w = n.div_ceil(64);
@@ -84,6 +157,8 @@ impl Lu {
             pos,
             ubits,
             pairs,
+            closed,
+            plan,
         } = &mut self.pattern;
         let (bits, col_rows, col_len) = (&mut bits[..], &mut col_rows[..], &mut col_len[..]);
         let (pos, ubits, pairs) = (&mut pos[..], &mut ubits[..], &mut pairs[..]);
@@ -107,9 +182,6 @@ impl Lu {
         for (k, p) in piv.iter_mut().enumerate() {
             *p = k;
         }
-        self.u_col.clear();
-        self.u_val.clear();
-        self.u_start[0] = 0;
         for k in 0..n {
             // pivot: the largest |a_ik| of the rows at positions >= k, the first in position order
             // among equals (the row at position k wins ties, as in the sweep from k down)
@@ -148,8 +220,6 @@ impl Lu {
                     let c = wi * 64 + b as usize;
                     let x = prow[c];
                     if x != 0.0 {
-                        self.u_col.push(c);
-                        self.u_val.push(x);
                         pairs[len] = (c, x);
                         len += 1;
                         keep |= 1 << b;
@@ -157,8 +227,6 @@ impl Lu {
                 }
                 ubits[wi] = keep;
             }
-            self.u_start[k + 1] = self.u_col.len();
-            self.diag[k] = prow[k];
             let d = 1.0 / prow[k];
             let upairs = &pairs[..len];
             for j in 0..col_len[k] {
@@ -189,27 +257,181 @@ impl Lu {
                 }
             }
         }
-        // row i of L: the multipliers left of the diagonal of the row at position i, in column order
-        self.l_col.clear();
-        self.l_val.clear();
-        self.l_start[0] = 0;
+        // the structure of each position: its row's pattern (the nonzeros and the fill), closed
+        // under the elimination (the fill of an update the values skipped, a zero multiplier or a
+        // zero entry of U, is added: a refactorization in this order may need it)
+        closed.clear();
+        for &r in piv.iter() {
+            closed.extend_from_slice(&bits[r * w..(r + 1) * w]);
+        }
+        // (row by row: row i's columns k < i in ascending order, each bringing row k's columns
+        // above k, which are final; the columns brought in are above k and are visited in turn)
+        for i in 1..n {
+            let (done, rest) = closed.split_at_mut(i * w);
+            let row = &mut rest[..w];
+            let mut k = 0;
+            while let Some(kk) = next_bit(row, k, i) {
+                for (wi, c) in row.iter_mut().enumerate() {
+                    *c |= done[kk * w + wi] & above(kk, wi);
+                }
+                k = kk + 1;
+            }
+        }
+        // row i of the factors: the row at position i over its structure, in column order
+        self.cols.clear();
+        self.vals.clear();
+        self.start[0] = 0;
         for (i, &r) in piv.iter().enumerate() {
             let row = &a[r * n..(r + 1) * n];
-            for (wi, &word) in bits[r * w..(r + 1) * w].iter().enumerate() {
-                let mut m = word & below(i, wi);
+            // (the pivot is nonzero, so it is in the pattern; set for certain all the same)
+            closed[i * w + i / 64] |= 1 << (i % 64);
+            for (wi, &word) in closed[i * w..(i + 1) * w].iter().enumerate() {
+                let mut m = word;
                 while m != 0 {
                     let c = wi * 64 + m.trailing_zeros() as usize;
                     m &= m - 1;
-                    let x = row[c];
-                    if x != 0.0 {
-                        self.l_col.push(c);
-                        self.l_val.push(x);
+                    if c == i {
+                        self.dpos[i] = self.cols.len();
                     }
+                    self.cols.push(c);
+                    self.vals.push(row[c]);
                 }
             }
-            self.l_start[i + 1] = self.l_col.len();
+            self.start[i + 1] = self.cols.len();
         }
+        // the refactorization's plan at once: the structure's bits and the inverse permutation
+        // are at hand (and closed by construction)
+        std::mem::swap(&mut plan.bits, closed);
+        plan.pos.clear();
+        plan.pos.extend_from_slice(pos);
+        plan.inv.resize(n, 0.0);
+        plan.work.resize(n, 0.0);
+        plan.ready = true;
         Ok(())
+    }
+
+    /// Factor the row-major matrix `a` (n*n) like [`Lu::factor`], in the pivot order and on the
+    /// structure of the last factorization when that can be done: when every nonzero of `a` lies in
+    /// the structure and every kept pivot is at least `REFACTOR_THRESHOLD` (0.1) times the entries below
+    /// it in its column. Otherwise (or with no factorization yet) `a` is factored anew with
+    /// [`Lu::factor`], which overwrites it; a refactorization only reads it.
+    ///
+    /// A refactorization does the same operations as the elimination in that order (the same
+    /// multipliers, each entry's updates in the order of the pivots), row by row in a dense copy of
+    /// the row: it needs neither the pivot search nor the pattern's bookkeeping, and the structure
+    /// being closed keeps every update inside it. So when the kept order is the one partial pivoting
+    /// would choose, the factors are those of [`Lu::factor`] bit for bit
+    /// (`a_refactorization_in_the_same_order_gives_the_same_bits`).
+    /// Returns whether it was a refactorization (`Ok(true)`) or a new factorization (`Ok(false)`).
+    pub fn refactor(&mut self, a: &mut [f64]) -> Result<bool, usize> {
+        if self.replay(&a[..self.n * self.n]) {
+            Ok(true)
+        } else {
+            self.factor(a).map(|()| false)
+        }
+    }
+
+    /// The refactorization of [`Lu::refactor`]; false (the factors then undefined) when it cannot be
+    /// done.
+    fn replay(&mut self, a: &[f64]) -> bool {
+        let n = self.n;
+        if n == 0 || self.cols.is_empty() || (!self.pattern.plan.ready && !self.compile()) {
+            return false;
+        }
+        let w = n.div_ceil(64);
+        let Plan {
+            bits,
+            pos,
+            inv,
+            work,
+            ..
+        } = &mut self.pattern.plan;
+        let (start, cols, dpos) = (&self.start[..], &self.cols[..], &self.dpos[..]);
+        let vals = &mut self.vals[..];
+        // every nonzero inside the structure
+        for (r, row) in a.chunks_exact(n).enumerate() {
+            let have = &bits[pos[r] * w..(pos[r] + 1) * w];
+            for (&word, seg) in have.iter().zip(row.chunks(64)) {
+                if nonzero_bits(seg) & !word != 0 {
+                    return false;
+                }
+            }
+        }
+        // row by row in a dense work row: its multipliers in column order, each subtracting its
+        // multiple of U's row (final: the rows before are done). The structure is closed under the
+        // elimination, so every update stays inside the row's structure, and only the structure's
+        // columns of the work row are read or written.
+        let work = &mut work[..n];
+        for (i, &r) in self.piv.iter().enumerate() {
+            let row = &a[r * n..(r + 1) * n];
+            let (s, e) = (start[i], start[i + 1]);
+            for &c in &cols[s..e] {
+                work[c] = row[c];
+            }
+            for &k in &cols[s..dpos[i]] {
+                let x = work[k];
+                // the threshold test of column k, entry by entry (x is the value the right-looking
+                // elimination finds below the pivot: every update of a pivot before k is done);
+                // false for a NaN as well
+                let passes = x.abs() * REFACTOR_THRESHOLD <= vals[dpos[k]].abs();
+                if !passes {
+                    return false;
+                }
+                if x == 0.0 {
+                    continue;
+                }
+                let l = x * inv[k];
+                work[k] = l;
+                let u = dpos[k] + 1..start[k + 1];
+                for (&c, &uv) in cols[u.clone()].iter().zip(&vals[u]) {
+                    work[c] -= l * uv;
+                }
+            }
+            for (v, &c) in vals[s..e].iter_mut().zip(&cols[s..e]) {
+                *v = work[c];
+            }
+            let d = vals[dpos[i]];
+            if d == 0.0 || !d.is_finite() {
+                return false;
+            }
+            inv[i] = 1.0 / d;
+        }
+        true
+    }
+
+    /// Prepare the refactorization from the structure: each position's column set as bits, the
+    /// inverse permutation. False if the structure is not closed under the elimination (a
+    /// factorization always leaves it closed; a state read from outside might not be): the
+    /// refactorization's updates must stay inside it.
+    fn compile(&mut self) -> bool {
+        let n = self.n;
+        let w = n.div_ceil(64);
+        let Plan {
+            ready,
+            bits,
+            pos,
+            inv,
+            work,
+        } = &mut self.pattern.plan;
+        bits.clear();
+        bits.resize(n * w, 0);
+        pos.resize(n, 0);
+        inv.resize(n, 0.0);
+        work.resize(n, 0.0);
+        for (i, &r) in self.piv.iter().enumerate() {
+            pos[r] = i;
+        }
+        for i in 0..n {
+            for &c in &self.cols[self.start[i]..self.start[i + 1]] {
+                bits[i * w + c / 64] |= 1 << (c % 64);
+            }
+        }
+        *ready = (0..n).all(|i| {
+            self.cols[self.start[i]..self.dpos[i]]
+                .iter()
+                .all(|&k| (0..w).all(|wi| bits[k * w + wi] & above(k, wi) & !bits[i * w + wi] == 0))
+        });
+        *ready
     }
 
     /// Solve A x = b: `b` holds the right-hand side on entry, `tmp` is scratch of length n; x is
@@ -220,22 +442,22 @@ impl Lu {
             tmp[k] = b[self.piv[k]];
         }
         for i in 0..n {
-            let r = self.l_start[i]..self.l_start[i + 1];
-            let s: f64 = self.l_col[r.clone()]
+            let r = self.start[i]..self.dpos[i];
+            let s: f64 = self.cols[r.clone()]
                 .iter()
-                .zip(&self.l_val[r])
+                .zip(&self.vals[r])
                 .map(|(c, l)| l * tmp[*c])
                 .sum();
             tmp[i] -= s;
         }
         for i in (0..n).rev() {
-            let r = self.u_start[i]..self.u_start[i + 1];
-            let s: f64 = self.u_col[r.clone()]
+            let r = self.dpos[i] + 1..self.start[i + 1];
+            let s: f64 = self.cols[r.clone()]
                 .iter()
-                .zip(&self.u_val[r])
+                .zip(&self.vals[r])
                 .map(|(c, u)| u * tmp[*c])
                 .sum();
-            tmp[i] = (tmp[i] - s) / self.diag[i];
+            tmp[i] = (tmp[i] - s) / self.vals[self.dpos[i]];
         }
         b[..n].copy_from_slice(&tmp[..n]);
     }
@@ -265,6 +487,23 @@ fn nonzero_bits(seg: &[f64]) -> u64 {
     word
 }
 
+/// The first column in [from, to) of the column set `set` (w words), if any.
+fn next_bit(set: &[u64], from: usize, to: usize) -> Option<usize> {
+    let mut wi = from / 64;
+    let mut m = set.get(wi)? & (!0 << (from % 64));
+    loop {
+        if m != 0 {
+            let c = wi * 64 + m.trailing_zeros() as usize;
+            return (c < to).then_some(c);
+        }
+        wi += 1;
+        if wi * 64 >= to {
+            return None;
+        }
+        m = *set.get(wi)?;
+    }
+}
+
 /// The bits of word `wi` of a row's column set that stand for columns above `k` (c > k).
 fn above(k: usize, wi: usize) -> u64 {
     let lo = wi * 64;
@@ -277,21 +516,10 @@ fn above(k: usize, wi: usize) -> u64 {
     }
 }
 
-/// The bits of word `wi` of a row's column set that stand for columns below `i` (c < i).
-fn below(i: usize, wi: usize) -> u64 {
-    let lo = wi * 64;
-    if i <= lo {
-        0
-    } else if i - lo >= 64 {
-        !0
-    } else {
-        (1 << (i - lo)) - 1
-    }
-}
-
-/// The nonzero pattern of the matrix under elimination, rebuilt by every factorization: scratch,
-/// not state. It is neither serialized nor compared, and a clone starts empty (the buffers grow to
-/// their size again at its first factorization), so saving an integrator state does not copy it.
+/// The nonzero pattern of the matrix under elimination, rebuilt by every factorization, and the
+/// refactorization's plan: scratch, not state. It is neither serialized nor compared, and a clone
+/// starts empty (the buffers grow to their size again at its first factorization, the plan is
+/// derived again from the structure), so saving an integrator state does not copy it.
 #[derive(Debug, Default)]
 struct Pattern {
     /// Row r's columns that may be nonzero (the matrix's nonzeros and the fill so far), as bits:
@@ -307,6 +535,11 @@ struct Pattern {
     ubits: Vec<u64>,
     /// The current row of U as (column, value) pairs, in column order, for the updates.
     pairs: Vec<(usize, f64)>,
+    /// The structure of each position of the permuted order (w words each), closed under the
+    /// elimination.
+    closed: Vec<u64>,
+    /// What [`Lu::refactor`] needs besides the structure.
+    plan: Plan,
 }
 
 impl Pattern {
@@ -334,6 +567,23 @@ impl PartialEq for Pattern {
     fn eq(&self, _: &Self) -> bool {
         true
     }
+}
+
+/// What [`Lu::refactor`] needs besides the structure, derived from it alone (`piv`, `start`,
+/// `cols`, `dpos`): neither serialized nor compared, and a clone or a state read back derives it
+/// again at its first refactorization, to the same values.
+#[derive(Debug, Default)]
+struct Plan {
+    /// Whether the plan is that of the current structure.
+    ready: bool,
+    /// The structure of position i as bits: `bits[i * w..(i + 1) * w]`, w = ceil(n / 64).
+    bits: Vec<u64>,
+    /// Position of each row of A in the permuted order (the inverse of `Lu::piv`).
+    pos: Vec<usize>,
+    /// 1 / u_kk of the rows eliminated so far.
+    inv: Vec<f64>,
+    /// The row under elimination, dense (n).
+    work: Vec<f64>,
 }
 
 #[cfg(test)]
@@ -364,6 +614,11 @@ mod tests {
         for i in 0..3 {
             assert!((b[i] - x_true[i]).abs() < 3.0 * 3.0 * f64::EPSILON * 8.0);
         }
+        assert_eq!(lu.refactor(&mut a.clone()), Ok(true));
+        // a failure leaves the factors of a new Lu: nothing is refactorized after it
+        assert_eq!(lu.factor(&mut [0.0; 9]), Err(0));
+        assert!(lu.is_well_formed() && !lu.is_factored());
+        assert_eq!(lu.refactor(&mut a.clone()), Ok(false));
         assert_eq!(Lu::new(2).factor(&mut [1.0, 2.0, 2.0, 4.0]), Err(1));
         let mut empty = Lu::new(0);
         assert_eq!(empty.factor(&mut []), Ok(()));
@@ -420,14 +675,10 @@ mod tests {
     }
 
     /// The dense sweeps of Algorithm 3.4.1 that `Lu::factor` replaced: rows exchanged in `a`, the pivot
-    /// searched, row k of U and the multipliers of column k found by reading every entry.
-    fn dense_sweeps(lu: &mut Lu, a: &mut [f64]) -> Result<(), usize> {
-        let n = lu.n;
-        for (k, p) in lu.piv.iter_mut().enumerate() {
-            *p = k;
-        }
-        lu.u_col.clear();
-        lu.u_val.clear();
+    /// searched, row k of U and the multipliers of column k found by reading every entry. Returns
+    /// the permutation; `a` is left holding L's multipliers below the diagonal and U from it on.
+    fn dense_sweeps(a: &mut [f64], n: usize) -> Result<Vec<usize>, usize> {
+        let mut piv: Vec<usize> = (0..n).collect();
         for k in 0..n {
             let mut p = k;
             let mut best = a[k * n + k].abs();
@@ -445,41 +696,75 @@ mod tests {
                 for c in 0..n {
                     a.swap(k * n + c, p * n + c);
                 }
-                lu.piv.swap(k, p);
+                piv.swap(k, p);
             }
-            let u0 = lu.u_col.len();
-            for c in k + 1..n {
-                if a[k * n + c] != 0.0 {
-                    lu.u_col.push(c);
-                    lu.u_val.push(a[k * n + c]);
-                }
-            }
-            lu.u_start[k + 1] = lu.u_col.len();
-            lu.diag[k] = a[k * n + k];
             let d = 1.0 / a[k * n + k];
             for i in k + 1..n {
                 let x = a[i * n + k];
                 if x != 0.0 {
                     let l = x * d;
                     a[i * n + k] = l;
-                    for j in u0..lu.u_col.len() {
-                        a[i * n + lu.u_col[j]] -= l * lu.u_val[j];
+                    for c in k + 1..n {
+                        let u = a[k * n + c];
+                        if u != 0.0 {
+                            a[i * n + c] -= l * u;
+                        }
                     }
                 }
             }
         }
-        lu.l_col.clear();
-        lu.l_val.clear();
+        Ok(piv)
+    }
+
+    /// The factors as a dense n x n matrix (L's multipliers below the diagonal, U from it on, zero
+    /// outside the structure).
+    fn dense_factors(lu: &Lu) -> Vec<f64> {
+        let n = lu.n;
+        let mut d = vec![0.0; n * n];
         for i in 0..n {
-            for c in 0..i {
-                if a[i * n + c] != 0.0 {
-                    lu.l_col.push(c);
-                    lu.l_val.push(a[i * n + c]);
-                }
+            for j in lu.start[i]..lu.start[i + 1] {
+                d[i * n + lu.cols[j]] = lu.vals[j];
             }
-            lu.l_start[i + 1] = lu.l_col.len();
         }
-        Ok(())
+        d
+    }
+
+    /// A sparse saddle-point matrix like the Newton matrix (n = nq + nc), with entries from a short
+    /// list so that pivot candidates tie and updates cancel exactly.
+    fn saddle(rnd: &mut dyn FnMut() -> f64, nq: usize, nc: usize) -> Vec<f64> {
+        let n = nq + nc;
+        let values = [1.0, -1.0, 2.0, 0.5, -0.5, 3.0, 1e-3];
+        let pick = |r: &mut dyn FnMut() -> f64| values[(r() * values.len() as f64) as usize];
+        let mut a = vec![0.0; n * n];
+        for i in 0..nq {
+            if rnd() < 0.9 {
+                a[i * n + i] = pick(rnd);
+            }
+            for _ in 0..3 {
+                let j = (rnd() * nq as f64) as usize;
+                a[i * n + j] = pick(rnd);
+            }
+        }
+        for r in 0..nc {
+            for _ in 0..3 {
+                let c = (rnd() * nq as f64) as usize;
+                let x = pick(rnd);
+                a[(nq + r) * n + c] = x;
+                a[c * n + nq + r] = x;
+            }
+        }
+        a
+    }
+
+    /// Largest |A x - b| of a solve against eps n |A| |x| (ratio; <= 8 is round-off).
+    fn residual_ratio(a: &[f64], n: usize, x: &[f64], b: &[f64]) -> f64 {
+        let scale: f64 = (0..n)
+            .map(|i| (0..n).map(|j| (a[i * n + j] * x[j]).abs()).sum::<f64>())
+            .fold(f64::MIN_POSITIVE, f64::max);
+        (0..n)
+            .map(|i| ((0..n).map(|j| a[i * n + j] * x[j]).sum::<f64>() - b[i]).abs())
+            .fold(0.0, f64::max)
+            / (n as f64 * f64::EPSILON * scale)
     }
 
     fn same_bits(x: &[f64], y: &[f64]) -> bool {
@@ -493,30 +778,11 @@ mod tests {
         // candidates tie (the first in the permuted order must win), exact cancellations, and every
         // failure (a zero column, a NaN or an infinite pivot) returning the same column
         let mut rnd = uniform(0x9e37_79b9_7f4a_7c15);
-        let values = [1.0, -1.0, 2.0, 0.5, -0.5, 3.0, 1e-3];
         let (mut ok, mut failed, mut swaps) = (0, 0, 0);
         for trial in 0..240 {
             let (nq, nc) = [(5, 2), (20, 8), (50, 14), (61, 19), (100, 30)][trial % 5];
             let n = nq + nc;
-            let mut a = vec![0.0; n * n];
-            let pick = |r: &mut dyn FnMut() -> f64| values[(r() * values.len() as f64) as usize];
-            for i in 0..nq {
-                if rnd() < 0.9 {
-                    a[i * n + i] = pick(&mut rnd);
-                }
-                for _ in 0..3 {
-                    let j = (rnd() * nq as f64) as usize;
-                    a[i * n + j] = pick(&mut rnd);
-                }
-            }
-            for r in 0..nc {
-                for _ in 0..3 {
-                    let c = (rnd() * nq as f64) as usize;
-                    let x = pick(&mut rnd);
-                    a[(nq + r) * n + c] = x;
-                    a[c * n + nq + r] = x;
-                }
-            }
+            let mut a = saddle(&mut rnd, nq, nc);
             match trial % 12 {
                 3 => a[(trial * 7 % n) * n + trial % n] = f64::NAN,
                 7 => a[(trial * 5 % n) * n + trial * 3 % n] = f64::INFINITY,
@@ -527,26 +793,173 @@ mod tests {
                 }
                 _ => {}
             }
-            let (mut fast, mut dense) = (Lu::new(n), Lu::new(n));
+            let mut fast = Lu::new(n);
             let rf = fast.factor(&mut a.clone());
-            let rd = dense_sweeps(&mut dense, &mut a.clone());
-            assert_eq!(rf, rd, "trial {trial}");
-            if rf.is_ok() {
+            let mut dense = a.clone();
+            let rd = dense_sweeps(&mut dense, n);
+            assert_eq!(rf, rd.as_ref().map(|_| ()).map_err(|&k| k), "trial {trial}");
+            if let Ok(piv) = rd {
                 ok += 1;
-                swaps += (0..n).filter(|&k| dense.piv[k] != k).count();
-                assert_eq!(fast.piv, dense.piv, "trial {trial}");
-                assert_eq!((&fast.l_start, &fast.l_col), (&dense.l_start, &dense.l_col));
-                assert_eq!((&fast.u_start, &fast.u_col), (&dense.u_start, &dense.u_col));
-                assert!(same_bits(&fast.l_val, &dense.l_val), "trial {trial}");
-                assert!(same_bits(&fast.u_val, &dense.u_val), "trial {trial}");
-                assert!(same_bits(&fast.diag, &dense.diag), "trial {trial}");
+                swaps += (0..n).filter(|&k| piv[k] != k).count();
+                assert_eq!(fast.piv, piv, "trial {trial}");
+                assert!(fast.is_factored(), "trial {trial}");
+                // every entry of the dense factors, in the structure or (zero) outside it
+                assert!(same_bits(&dense_factors(&fast), &dense), "trial {trial}");
+                // the structure holds every nonzero of the factors and is closed
+                assert!(fast.compile(), "trial {trial}");
             } else {
                 failed += 1;
+                assert!(
+                    fast.is_well_formed() && !fast.is_factored(),
+                    "trial {trial}"
+                );
             }
         }
         assert!(
             ok > 100 && failed > 20 && swaps > 1000,
             "{ok} {failed} {swaps}"
         );
+    }
+
+    #[test]
+    fn a_refactorization_in_the_same_order_gives_the_same_bits() {
+        // the matrix factored again: partial pivoting would choose the kept pivots, so the kept
+        // order is refactorized (no fallback) and the factors are the same bits; a copy (whose
+        // plan starts empty) does the same
+        let mut rnd = uniform(0x0123_4567_89ab_cdef);
+        let mut kept = 0;
+        for trial in 0..60 {
+            let (nq, nc) = [(5, 2), (20, 8), (50, 14), (61, 19), (100, 30)][trial % 5];
+            let n = nq + nc;
+            let a = saddle(&mut rnd, nq, nc);
+            let mut lu = Lu::new(n);
+            if lu.factor(&mut a.clone()).is_err() {
+                continue;
+            }
+            let first = lu.clone();
+            let mut copy = lu.clone();
+            assert_eq!(lu.refactor(&mut a.clone()), Ok(true), "trial {trial}");
+            assert_eq!(lu.piv, first.piv);
+            assert_eq!((&lu.start, &lu.cols), (&first.start, &first.cols));
+            assert!(same_bits(&lu.vals, &first.vals), "trial {trial}");
+            assert_eq!(copy.refactor(&mut a.clone()), Ok(true));
+            assert!(same_bits(&copy.vals, &first.vals), "trial {trial}");
+            kept += 1;
+        }
+        assert!(kept > 40, "{kept}");
+    }
+
+    #[test]
+    fn a_refactorization_solves_new_values_and_falls_back_when_it_cannot() {
+        let mut rnd = uniform(0x5851_f42d_4c95_7f2d);
+        let (mut kept, mut anew) = (0, 0);
+        for trial in 0..100 {
+            let (nq, nc) = [(20, 8), (50, 14), (61, 19)][trial % 3];
+            let n = nq + nc;
+            let a = saddle(&mut rnd, nq, nc);
+            let mut lu = Lu::new(n);
+            if lu.factor(&mut a.clone()).is_err() {
+                continue;
+            }
+            // the same pattern with values scaled by up to +-30 %: refactorized when the kept pivots
+            // stay above the threshold, factored anew otherwise; either way a solve to round-off
+            let mut b = a.clone();
+            for x in b.iter_mut().filter(|x| **x != 0.0) {
+                *x *= 0.7 + 0.6 * rnd();
+            }
+            let x_true: Vec<f64> = (0..n).map(|_| rnd() - 0.5).collect();
+            let rhs: Vec<f64> = (0..n)
+                .map(|i| (0..n).map(|j| b[i * n + j] * x_true[j]).sum())
+                .collect();
+            let before = lu.piv.clone();
+            match lu.refactor(&mut b.clone()) {
+                Ok(true) => {
+                    kept += 1;
+                    assert_eq!(lu.piv, before);
+                }
+                Ok(false) => anew += 1,
+                Err(_) => continue,
+            }
+            let mut x = rhs.clone();
+            lu.solve(&mut x, &mut vec![0.0; n]);
+            let ratio = residual_ratio(&b, n, &x, &rhs);
+            assert!(ratio <= 64.0, "trial {trial}: {ratio}");
+            // a nonzero outside the structure: factored anew, and the new structure holds it
+            let mut c = b.clone();
+            let (i, j) = (0..n * n)
+                .map(|k| (k / n, k % n))
+                .find(|&(i, j)| {
+                    let p = lu.piv.iter().position(|&r| r == i).unwrap();
+                    !lu.cols[lu.start[p]..lu.start[p + 1]].contains(&j)
+                })
+                .unwrap();
+            c[i * n + j] = 0.25;
+            if lu.refactor(&mut c.clone()).is_ok() {
+                let p = lu.piv.iter().position(|&r| r == i).unwrap();
+                assert!(lu.cols[lu.start[p]..lu.start[p + 1]].contains(&j));
+                assert_eq!(lu.refactor(&mut c.clone()), Ok(true));
+            }
+            // a NaN or a zero column fails as in a new factorization
+            let mut d = b.clone();
+            d[(trial % n) * n + (trial * 3) % n] = f64::NAN;
+            let mut fresh = Lu::new(n);
+            assert_eq!(
+                lu.refactor(&mut d.clone()).map(|_| ()),
+                fresh.factor(&mut d.clone())
+            );
+            let mut z = b.clone();
+            for r in 0..n {
+                z[r * n + trial % n] = 0.0;
+            }
+            assert_eq!(lu.refactor(&mut z.clone()), Err(trial % n).map(|()| true));
+        }
+        assert!(kept > 20 && anew > 5, "{kept} {anew}");
+    }
+
+    #[test]
+    fn malformed_factors_are_refused() {
+        let mut rnd = uniform(7);
+        let a = saddle(&mut rnd, 20, 8);
+        let mut lu = Lu::new(28);
+        assert!(lu.is_well_formed() && !lu.is_factored());
+        lu.factor(&mut a.clone()).unwrap();
+        assert!(lu.is_well_formed() && lu.is_factored());
+        let mut bad = lu.clone();
+        bad.piv[0] = bad.piv[1];
+        assert!(!bad.is_well_formed());
+        let mut bad = lu.clone();
+        bad.cols[bad.dpos[3]] = 27;
+        assert!(!bad.is_well_formed());
+        let mut bad = lu.clone();
+        bad.vals.pop();
+        assert!(!bad.is_well_formed());
+        // a structure that is not closed is never refactorized (its updates would leave it): row
+        // i loses the column c that its first multiplier's U row k brings
+        let mut open = lu.clone();
+        let has_update = |lu: &Lu, i: usize| {
+            let k = lu.cols[lu.start[i]];
+            lu.dpos[i] > lu.start[i] && lu.dpos[k] + 1 < lu.start[k + 1]
+        };
+        let i = (1..28).find(|&i| has_update(&open, i)).unwrap();
+        let k = open.cols[open.start[i]];
+        let c = open.cols[open.start[k + 1] - 1];
+        let j = (open.start[i]..open.start[i + 1])
+            .find(|&j| open.cols[j] == c)
+            .unwrap();
+        assert_ne!(j, open.dpos[i]);
+        open.cols.remove(j);
+        open.vals.remove(j);
+        for s in &mut open.start[i + 1..] {
+            *s -= 1;
+        }
+        for d in &mut open.dpos[i + 1..] {
+            *d -= 1;
+        }
+        if j < open.dpos[i] {
+            open.dpos[i] -= 1;
+        }
+        assert!(open.is_factored());
+        assert!(!open.compile());
+        assert_eq!(open.refactor(&mut a.clone()), Ok(false));
     }
 }

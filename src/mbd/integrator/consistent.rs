@@ -36,6 +36,9 @@ fn factor_saddle<P: MbsProblem>(
             ws.mat[(n + r) * nt + n + r] = 1.0;
         }
     }
+    // factored anew every time (not `Lu::refactor`): this factorization lives in the workspace,
+    // which a saved state does not carry, so a kept pivot order here would make a restored state
+    // continue differently from the original
     ws.lu
         .factor(&mut ws.mat)
         .map_err(|column| MbdError::Singular { t: st.t, column })

@@ -188,6 +188,11 @@ impl Integrator {
                 reason: "dimensions differ from the problem".into(),
             });
         }
+        if !s.newton.lu.is_well_formed() || (s.newton.valid && !s.newton.lu.is_factored()) {
+            return Err(MbdError::StateMismatch {
+                reason: "the Newton matrix's factors are malformed".into(),
+            });
+        }
         self.state = s;
         Ok(())
     }

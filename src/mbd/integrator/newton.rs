@@ -210,10 +210,12 @@ pub(crate) fn try_step<P: MbsProblem>(
                     d[r] = 1.0;
                 }
             }
-            st.newton
+            let kept = st
+                .newton
                 .lu
-                .factor(&mut ws.mat)
+                .refactor(&mut ws.mat)
                 .map_err(StepFail::Singular)?;
+            st.stats.refactorizations += u64::from(kept);
             st.newton.valid = true;
             st.newton.h = h;
             st.stats.jacobian_evaluations += 1;

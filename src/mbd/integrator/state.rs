@@ -17,6 +17,10 @@ pub struct Stats {
     pub newton_iterations: u64,
     /// Newton-matrix evaluations (assembly + factorization).
     pub jacobian_evaluations: u64,
+    /// Of these, the factorizations done in the kept pivot order on the kept structure
+    /// ([`crate::mbd::Lu::refactor`]); the others were factored anew with partial pivoting.
+    #[serde(default)]
+    pub refactorizations: u64,
     /// Located and handled events.
     pub events: u64,
     /// Located events whose step, taken again from the start of the step, did not converge again:
