@@ -3,8 +3,9 @@
 //! equilibrium (the setup of `benches/dostep.rs`), then 800 doSteps of 10 us (8 ms of the opening).
 //! It prints the integrator's counts over the 800 doSteps, a digest of the final state (FNV-1a over
 //! `Simulation::serialize`: a change that is meant to leave the results bit-identical must leave it
-//! unchanged) and the doSteps' wall times (orientation only: the wall times of a shared machine are
-//! noisy).
+//! unchanged), a digest of the final motion alone (the integrator's q, v, a, a~ and multipliers: the
+//! same when a change stores something else but moves nothing) and the doSteps' wall times
+//! (orientation only: the wall times of a shared machine are noisy).
 //!
 //! ```text
 //! cargo build --release --example trip_profile

@@ -312,8 +312,8 @@ impl Lu {
 
     /// Factor the row-major matrix `a` (n*n) like [`Lu::factor`], in the pivot order and on the
     /// structure of the last factorization when that can be done: when every nonzero of `a` lies in
-    /// the structure and every kept pivot is at least `REFACTOR_THRESHOLD` (0.1) times the entries below
-    /// it in its column. Otherwise (or with no factorization yet) `a` is factored anew with
+    /// the structure and every kept pivot is at least `REFACTOR_THRESHOLD` (0.1) times the entries
+    /// below it in its column. Otherwise (or with no factorization yet) `a` is factored anew with
     /// [`Lu::factor`], which overwrites it; a refactorization only reads it.
     ///
     /// A refactorization does the same operations as the elimination in that order (the same
@@ -322,7 +322,9 @@ impl Lu {
     /// being closed keeps every update inside it. So when the kept order is the one partial pivoting
     /// would choose, the factors are those of [`Lu::factor`] bit for bit
     /// (`a_refactorization_in_the_same_order_gives_the_same_bits`).
-    /// Returns whether it was a refactorization (`Ok(true)`) or a new factorization (`Ok(false)`).
+    ///
+    /// Returns whether it was a refactorization (`Ok(true)`) or a new factorization (`Ok(false)`);
+    /// on failure the first column with a zero (or non-finite) pivot, as [`Lu::factor`].
     pub fn refactor(&mut self, a: &mut [f64]) -> Result<bool, usize> {
         if self.replay(&a[..self.n * self.n]) {
             Ok(true)
