@@ -896,7 +896,8 @@ mod tests {
                 })
                 .unwrap();
             c[i * n + j] = 0.25;
-            if lu.refactor(&mut c.clone()).is_ok() {
+            if let Ok(kept) = lu.refactor(&mut c.clone()) {
+                assert!(!kept, "trial {trial}: refactorized outside the structure");
                 let p = lu.piv.iter().position(|&r| r == i).unwrap();
                 assert!(lu.cols[lu.start[p]..lu.start[p + 1]].contains(&j));
                 assert_eq!(lu.refactor(&mut c.clone()), Ok(true));
@@ -913,7 +914,8 @@ mod tests {
             for r in 0..n {
                 z[r * n + trial % n] = 0.0;
             }
-            assert_eq!(lu.refactor(&mut z.clone()), Err(trial % n).map(|()| true));
+            assert_eq!(lu.refactor(&mut z.clone()), Err(trial % n));
+            assert!(lu.is_well_formed() && !lu.is_factored());
         }
         assert!(kept > 20 && anew > 5, "{kept} {anew}");
     }
