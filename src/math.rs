@@ -10,10 +10,19 @@ pub type DMat = faer::Mat<f64>;
 /// Vacuum permeability mu_0, H/m (CODATA 2018 value, 1.25663706212e-6).
 pub const MU0: f64 = 1.256_637_062_12e-6;
 
+/// (sin x, cos x) by the `libm` crate (a port of musl's, error below 1 ulp), for the angles of the
+/// kinematics: the same bits on every host, and no rounding-mode save and restore per call as in
+/// glibc's `sincos` (which `f64::sin_cos` calls on Linux).
+#[must_use]
+#[inline]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    libm::sincos(x)
+}
+
 /// Planar rotation matrix A(theta) = [[cos, -sin], [sin, cos]].
 #[must_use]
 pub fn rot(theta: f64) -> Mat2 {
-    let (s, c) = theta.sin_cos();
+    let (s, c) = sin_cos(theta);
     Mat2::new(c, -s, s, c)
 }
 

@@ -8,7 +8,7 @@
 
 use super::body::{Marker, MarkerState};
 use super::pair::{self, Local, PairMap};
-use crate::math::{Vec2, cross, perp};
+use crate::math::{Vec2, cross, perp, sin_cos};
 use serde::{Deserialize, Serialize};
 
 /// Shape of the surface carried by marker i.
@@ -113,7 +113,7 @@ impl Contact {
         let d = sj.r - si.r;
         match self.surface {
             Surface::Line => {
-                let (sn, cs) = si.phi.sin_cos();
+                let (sn, cs) = sin_cos(si.phi);
                 let u = Vec2::new(cs, sn);
                 // the normal n = A(pi/2) u
                 let gap = pair::projection_on_axis(&si, &sj, perp(u), self.point_radius);
@@ -127,7 +127,7 @@ impl Contact {
             Surface::Circle { radius, inside } => {
                 let (mut l, n) = pair::distance(&si, &sj, 0.0);
                 // arc length from the marker's x axis, counter-clockwise, the angle in (-pi, pi]
-                let (sn, cs) = si.phi.sin_cos();
+                let (sn, cs) = sin_cos(si.phi);
                 let u = Vec2::new(cs, sn);
                 let s = radius * cross(u, n).atan2(u.dot(&n));
                 if inside {
@@ -159,7 +159,7 @@ impl Contact {
     #[must_use]
     pub fn gap_and_s(&self, si: &MarkerState, sj: &MarkerState) -> (f64, f64) {
         let d = sj.r - si.r;
-        let (sn, cs) = si.phi.sin_cos();
+        let (sn, cs) = sin_cos(si.phi);
         let u = Vec2::new(cs, sn);
         match self.surface {
             Surface::Line => (

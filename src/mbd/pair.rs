@@ -10,7 +10,7 @@
 //! d2d/dtheta_i2 = w_i, d2d/dtheta_j2 = -w_j (S the quarter turn, w the world offset).
 
 use super::body::{Marker, MarkerState};
-use crate::math::{Vec2, perp};
+use crate::math::{Vec2, perp, sin_cos};
 
 /// Value, local gradient and local Hessian of a scalar function of a marker pair.
 #[derive(Clone, Copy, Debug, Default)]
@@ -82,7 +82,7 @@ pub fn body_axis_projection(si: &MarkerState, sj: &MarkerState, beta: f64, offse
 /// The unit axis (cos(phi_i + beta), sin(phi_i + beta)) of marker i.
 #[must_use]
 pub fn body_axis(si: &MarkerState, beta: f64) -> Vec2 {
-    let (s, c) = (si.phi + beta).sin_cos();
+    let (s, c) = sin_cos(si.phi + beta);
     Vec2::new(c, s)
 }
 
