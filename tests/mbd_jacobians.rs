@@ -160,8 +160,9 @@ fn check(name: &str, gravity: Option<[f64; 2]>) {
 /// The constraint values alone (`values_only`, the Newton iteration's convergence test) are the full
 /// evaluation's bit for bit (rows, activity, scales), into a buffer last filled at another state
 /// and topology, and they are the values alone: the Jacobian stays as that evaluation left it. The
-/// same for the contacts' gaps and tangential coordinates (`Contact::gap_and_s`, the event
-/// functions).
+/// evaluation without Hessians gives the full one's values and Jacobian bit for bit. The same for
+/// the contacts' gaps and tangential coordinates (`Contact::gap_and_s`, the event functions and the
+/// test for an open contact in the forces).
 fn values_alone(name: &str, sys: &System) {
     let (n, nc) = (sys.n_q(), sys.n_c());
     let topo = sys.initial_topology();
@@ -198,6 +199,21 @@ fn values_alone(name: &str, sys: &System) {
             jac_before,
             "{name}: Psi_q untouched by Psi alone"
         );
+        // without multipliers and without gamma (most Newton iterations) the rows are evaluated
+        // without their Hessians (`Constraint::gradients`): the same values and Jacobian, into a
+        // buffer last filled at another state
+        let mut grads = ConstraintEval::new(n, nc);
+        sys.constraints(t, &other, &v, Some(&lambda), &all, &mut grads);
+        grads.with_gamma = false;
+        sys.constraints(t, &q, &v, None, tp, &mut grads);
+        for (what, got, want) in [
+            ("Psi", &grads.phi, &full.phi),
+            ("Psi_q", &grads.jac, &full.jac),
+            ("Psi_t", &grads.phi_t, &full.phi_t),
+        ] {
+            assert_eq!(bits(got), bits(want), "{name}: {what}, no Hessians");
+        }
+        assert_eq!(grads.active, full.active, "{name}: activity, no Hessians");
     }
     // the contacts' gap and tangential coordinate alone (the event functions) are those of their
     // full states, at the test state and at a second one

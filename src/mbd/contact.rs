@@ -155,7 +155,7 @@ impl Contact {
 
     /// The gap (m) and the tangential coordinate s (m) alone of [`Contact::state_of`]: the same
     /// operations, so the same bits, without the gradient and Hessian (the event functions need
-    /// only the values).
+    /// only the values, and so does the forces' test for an open contact).
     #[must_use]
     pub fn gap_and_s(&self, si: &MarkerState, sj: &MarkerState) -> (f64, f64) {
         let d = sj.r - si.r;
@@ -276,11 +276,13 @@ impl Contact {
         jac: Option<(usize, &mut [f64], &mut [f64])>,
     ) {
         let (a, b) = (&markers[self.mi], &markers[self.mj]);
-        let cs = self.state_of(&si, &sj);
-        let w = self.face_factor(cs.s);
-        if cs.gap.value >= 0.0 || w == 0.0 {
+        // the values alone first (the same bits as the state's): most contacts are open
+        let (gap, s) = self.gap_and_s(&si, &sj);
+        let w = self.face_factor(s);
+        if gap >= 0.0 || w == 0.0 {
             return;
         }
+        let cs = self.state_of(&si, &sj);
         let pm = PairMap::new(a, si, b, sj);
         let vl = pm.velocity();
         let delta = -cs.gap.value;

@@ -115,6 +115,59 @@ impl Constraint {
         }
     }
 
+    /// The values, gradients and time derivatives of [`Constraint::eval_states`] into
+    /// `out[..rows()]` (the same operations, so the same bits) without the Hessians: each row's
+    /// `f.hess` is left as it was. For the evaluations that need neither the Hessian term of the
+    /// Newton matrix nor the acceleration right-hand side (which takes the Hessian's quadratic
+    /// form): most of a step's Newton iterations.
+    pub fn gradients(&self, si: &MarkerState, sj: &MarkerState, t: f64, out: &mut [Row]) {
+        let d = sj.r - si.r;
+        let ex = Vec2::new(1.0, 0.0);
+        let ey = Vec2::new(0.0, 1.0);
+        let set = |o: &mut Row, (value, grad): (f64, [f64; 6]), phi_t: f64, phi_tt: f64| {
+            o.f.value = value;
+            o.f.grad = grad;
+            o.phi_t = phi_t;
+            o.phi_tt = phi_tt;
+        };
+        let sep = |value: f64, gd: Vec2| pair::separation_value_gradient(si, sj, value, gd);
+        let angle = |offset: f64| {
+            (
+                pair::relative_angle_value(si, sj, offset),
+                pair::RELATIVE_ANGLE_GRADIENT,
+            )
+        };
+        let axis = |beta: f64, offset: f64| {
+            pair::projection_value_gradient(si, sj, pair::body_axis(si, beta), offset)
+        };
+        match &self.kind {
+            ConstraintKind::Revolute => {
+                set(&mut out[0], sep(d.x, ex), 0.0, 0.0);
+                set(&mut out[1], sep(d.y, ey), 0.0, 0.0);
+            }
+            ConstraintKind::Prismatic => {
+                set(&mut out[0], axis(FRAC_PI_2, 0.0), 0.0, 0.0);
+                set(&mut out[1], angle(self.offset), 0.0, 0.0);
+            }
+            ConstraintKind::Fixed => {
+                set(&mut out[0], sep(d.x, ex), 0.0, 0.0);
+                set(&mut out[1], sep(d.y, ey), 0.0, 0.0);
+                set(&mut out[2], angle(self.offset), 0.0, 0.0);
+            }
+            ConstraintKind::RevoluteDriver(p) => {
+                let (f, fd, fdd) = p.eval(t);
+                set(&mut out[0], angle(f), -fd, -fdd);
+            }
+            ConstraintKind::PrismaticDriver(p) => {
+                let (f, fd, fdd) = p.eval(t);
+                set(&mut out[0], axis(0.0, f), -fd, -fdd);
+            }
+            ConstraintKind::Stop => {
+                set(&mut out[0], axis(FRAC_PI_2, self.offset), 0.0, 0.0);
+            }
+        }
+    }
+
     /// [`Constraint::eval`] with markers i and j already evaluated (`si`, `sj`).
     pub fn eval_states(&self, si: &MarkerState, sj: &MarkerState, t: f64, out: &mut [Row]) {
         let (si, sj) = (*si, *sj);

@@ -48,13 +48,13 @@ pub fn of_separation(
     let j = jd(si, sj);
     let mut out = Local {
         value,
+        grad: separation_gradient(&j, gd),
         ..Local::default()
     };
     // a function linear in d (joint rows, projections) has hd = 0: its Hessian is only the two
     // rotation terms below, and the 36 products of J^T hd J would all be zero
     let linear = hd == [0.0; 4];
     for a in 0..6 {
-        out.grad[a] = gd.dot(&j[a]);
         if linear {
             continue;
         }
@@ -69,6 +69,24 @@ pub fn of_separation(
     out.hess[2][2] += gd.dot(&si.w);
     out.hess[5][5] -= gd.dot(&sj.w);
     out
+}
+
+/// The gradient of a function g(d) of the separation with dg/dd = `gd`, for `j` = [`jd`].
+#[inline]
+fn separation_gradient(j: &[Vec2; 6], gd: Vec2) -> [f64; 6] {
+    j.map(|jk| gd.dot(&jk))
+}
+
+/// The value and gradient alone of [`of_separation`] (the same operations, so the same bits).
+#[must_use]
+#[inline]
+pub fn separation_value_gradient(
+    si: &MarkerState,
+    sj: &MarkerState,
+    value: f64,
+    gd: Vec2,
+) -> (f64, [f64; 6]) {
+    (value, separation_gradient(&jd(si, sj), gd))
 }
 
 #[allow(clippy::needless_range_loop)] // k indexes the gradient, the Hessian and the Jacobian
@@ -118,6 +136,24 @@ pub fn projection_on_axis(si: &MarkerState, sj: &MarkerState, a: Vec2, offset: f
     out
 }
 
+/// The value and gradient alone of [`projection_on_axis`] (the same operations, so the same bits).
+#[must_use]
+#[inline]
+pub fn projection_value_gradient(
+    si: &MarkerState,
+    sj: &MarkerState,
+    a: Vec2,
+    offset: f64,
+) -> (f64, [f64; 6]) {
+    let (value, mut grad) =
+        separation_value_gradient(si, sj, projection_value(si, sj, a, offset), a);
+    grad[2] += perp(a).dot(&(sj.r - si.r));
+    (value, grad)
+}
+
+/// The gradient of [`relative_angle`] (a constant).
+pub const RELATIVE_ANGLE_GRADIENT: [f64; 6] = [0.0, 0.0, -1.0, 0.0, 0.0, 1.0];
+
 /// Relative angle (theta_j + alpha_j) - (theta_i + alpha_i) - offset, rad.
 #[must_use]
 pub fn relative_angle(si: &MarkerState, sj: &MarkerState, offset: f64) -> Local {
@@ -125,8 +161,7 @@ pub fn relative_angle(si: &MarkerState, sj: &MarkerState, offset: f64) -> Local 
         value: relative_angle_value(si, sj, offset),
         ..Local::default()
     };
-    out.grad[2] = -1.0;
-    out.grad[5] = 1.0;
+    out.grad = RELATIVE_ANGLE_GRADIENT;
     out
 }
 
@@ -217,19 +252,21 @@ impl<'a> PairMap<'a> {
     /// The map for markers `mi`, `mj` evaluated at `si`, `sj`.
     #[must_use]
     pub fn new(mi: &'a Marker, si: MarkerState, mj: &'a Marker, sj: MarkerState) -> Self {
-        let mut cols = [[[0.0; 3]; 3 + CACHED_MODES]; 2];
-        for (k, (m, s)) in [(mi, &si), (mj, &sj)].into_iter().enumerate() {
-            let (frame, modal) = cols[k].split_at_mut(3);
+        // filled in place (a map is some 800 bytes: built in a local and moved, it was copied)
+        let mut map = Self {
+            m: [mi, mj],
+            s: [si, sj],
+            cols: [[[0.0; 3]; 3 + CACHED_MODES]; 2],
+        };
+        for k in 0..2 {
+            let (m, s) = (map.m[k], &map.s[k]);
+            let (frame, modal) = map.cols[k].split_at_mut(3);
             frame.copy_from_slice(&[[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
             for (j, col) in modal.iter_mut().enumerate().take(m.modes()) {
                 *col = m.modal_column(s, j);
             }
         }
-        Self {
-            m: [mi, mj],
-            s: [si, sj],
-            cols,
-        }
+        map
     }
 
     /// Evaluates both markers at (q, v) and builds the map.

@@ -987,7 +987,13 @@ impl MbsProblem for System {
             );
             let pm = PairMap::new(&self.markers[c.mi], si, &self.markers[c.mj], sj);
             let (si, sj) = pm.states();
-            c.eval_states(si, sj, t, &mut rows[..nr]);
+            // the Hessians only where they are used: the acceleration right-hand side takes their
+            // quadratic form, the Newton matrix their product with the multipliers
+            if out.with_gamma || (lambda.is_some() && on) {
+                c.eval_states(si, sj, t, &mut rows[..nr]);
+            } else {
+                c.gradients(si, sj, t, &mut rows[..nr]);
+            }
             let vl = if out.with_gamma {
                 pm.velocity()
             } else {

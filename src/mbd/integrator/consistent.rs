@@ -119,16 +119,22 @@ pub(crate) fn project_velocities<P: MbsProblem>(
     Ok(())
 }
 
-/// Consistent accelerations and multipliers; resets the auxiliary variables a~ = a.
+/// Consistent accelerations and multipliers; resets the auxiliary variables a~ = a. `factored`:
+/// the workspace's factors are already those of [M J^T; J 0] at these positions, time and active
+/// rows (a velocity projection without an impact row just factored the same matrix: the same
+/// entries, so the same factors bit for bit).
 pub(crate) fn solve_accelerations<P: MbsProblem>(
     p: &mut P,
     st: &mut State,
     ws: &mut Work,
+    factored: bool,
 ) -> Result<(), MbdError> {
     let (n, nc) = (ws.n, ws.nc);
     p.constraints(st.t, &st.q, &st.v, None, &st.topology, &mut ws.ce);
     p.forces(st.t, &st.q, &st.v, &st.topology, &mut ws.f);
-    factor_saddle(p, st, ws, None)?;
+    if !factored {
+        factor_saddle(p, st, ws, None)?;
+    }
     ws.rhs[..n].copy_from_slice(&ws.f);
     for r in 0..nc {
         ws.rhs[n + r] = if ws.ce.active[r] { ws.ce.gamma[r] } else { 0.0 };
@@ -139,4 +145,33 @@ pub(crate) fn solve_accelerations<P: MbsProblem>(
     st.lambda.copy_from_slice(&ws.rhs[n..n + nc]);
     st.newton.valid = false;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mbd::integrator::{Integrator, Settings};
+    use crate::mbd::model_file::ModelFile;
+
+    #[test]
+    fn the_accelerations_after_a_velocity_projection_reuse_its_factors_bit_for_bit() {
+        // the breaker (closed loops, stops, flexible bodies), its velocities disturbed so that the
+        // projection has work to do: the accelerations and multipliers from the projection's
+        // factors are those of a fresh factorization, bit for bit
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/fmu/resources/mccb.toml");
+        let mut sys = ModelFile::load(path).unwrap().build().unwrap();
+        let mut integ = Integrator::new(&mut sys, Settings::default()).unwrap();
+        let (st, ws) = (&mut integ.state, &mut integ.ws);
+        for (k, v) in st.v.iter_mut().enumerate() {
+            *v += 1e-2 * (1.7 * k as f64).sin();
+        }
+        project_velocities(&mut sys, st, ws, None).unwrap();
+        let (mut st_fresh, mut ws_fresh) = (st.clone(), Work::new(ws.n, ws.nc, ws.ne));
+        solve_accelerations(&mut sys, st, ws, true).unwrap();
+        solve_accelerations(&mut sys, &mut st_fresh, &mut ws_fresh, false).unwrap();
+        let bits = |x: &[f64]| x.iter().map(|y| y.to_bits()).collect::<Vec<_>>();
+        assert!(st.a.iter().any(|a| a.abs() > 1.0), "{:?}", st.a);
+        assert_eq!(bits(&st.a), bits(&st_fresh.a));
+        assert_eq!(bits(&st.lambda), bits(&st_fresh.lambda));
+    }
 }

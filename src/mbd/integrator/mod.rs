@@ -210,7 +210,8 @@ impl Integrator {
             consistent::project_positions(p, st, ws, self.settings.phi_tol * 0.1)?;
         }
         consistent::project_velocities(p, st, ws, impact)?;
-        consistent::solve_accelerations(p, st, ws)?;
+        // without an impact row the projection factored the accelerations' matrix
+        consistent::solve_accelerations(p, st, ws, impact.is_none())?;
         st.h_last = 0.0; // restart: no step history
         Ok(())
     }
@@ -535,7 +536,7 @@ impl Integrator {
             self.make_consistent(p, resp.impact, resp.topology_changed)?;
         } else {
             // forces may jump (a latch face ends): consistent accelerations and a~ = a
-            consistent::solve_accelerations(p, &mut self.state, &mut self.ws)?;
+            consistent::solve_accelerations(p, &mut self.state, &mut self.ws, false)?;
         }
         // a stop the event left active (or made active) although its multiplier now pulls
         let released = self.release_pulling(p)?;

@@ -185,18 +185,28 @@ pub(crate) fn try_step<P: MbsProblem>(
             let ce = &ws.ce;
             // row by row over slices (no index arithmetic or bounds checks in the inner loops)
             for (i, row) in ws.mat.chunks_exact_mut(nt).take(n).enumerate() {
-                let (a, jt) = row.split_at_mut(n);
                 let span = i * n..(i + 1) * n;
                 let terms = ws.mass[span.clone()]
                     .iter()
                     .zip(&ws.c[span.clone()])
                     .zip(&ws.k[span.clone()])
                     .zip(&ce.hess_lambda[span]);
-                for (x, (((m, c), k), hl)) in a.iter_mut().zip(terms) {
+                for (x, (((m, c), k), hl)) in row[..n].iter_mut().zip(terms) {
                     *x = m + cs * c + ks * (k + hl);
                 }
-                for (r, x) in jt.iter_mut().enumerate() {
-                    *x = if ce.active[r] { ce.jac[r * n + i] } else { 0.0 };
+            }
+            // Psi_q^T, read row by row of Psi_q (a column of it, read across the rows, is a
+            // strided gather)
+            for (r, jr) in ce.jac.chunks_exact(n).take(nc).enumerate() {
+                let rows = ws.mat.chunks_exact_mut(nt).take(n);
+                if ce.active[r] {
+                    for (row, &j) in rows.zip(jr) {
+                        row[n + r] = j;
+                    }
+                } else {
+                    for row in rows {
+                        row[n + r] = 0.0;
+                    }
                 }
             }
             for (r, row) in ws.mat.chunks_exact_mut(nt).skip(n).enumerate() {
