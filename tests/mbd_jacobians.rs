@@ -214,6 +214,58 @@ fn values_alone(name: &str, sys: &System) {
             assert_eq!(bits(got), bits(want), "{name}: {what}, no Hessians");
         }
         assert_eq!(grads.active, full.active, "{name}: activity, no Hessians");
+        // the Newton iteration's evaluations skip the inactive rows (`active_only`): the active
+        // rows are the full evaluation's bit for bit, with the activity of every row, both for
+        // the iteration (no gamma) and for its convergence test (values alone)
+        let mut act = ConstraintEval::new(n, nc);
+        sys.constraints(t, &other, &v, None, &all, &mut act);
+        act.with_gamma = false;
+        act.active_only = true;
+        sys.constraints(t, &q, &v, None, tp, &mut act);
+        assert_eq!(
+            act.active, full.active,
+            "{name}: activity, active rows only"
+        );
+        for r in (0..nc).filter(|&r| full.active[r]) {
+            let row = r * n..(r + 1) * n;
+            assert_eq!(
+                bits(&act.jac[row.clone()]),
+                bits(&full.jac[row]),
+                "{name}: Psi_q row {r}"
+            );
+            assert_eq!(
+                act.phi[r].to_bits(),
+                full.phi[r].to_bits(),
+                "{name}: Psi row {r}"
+            );
+        }
+        act.values_only = true;
+        sys.constraints(t, &other, &v, None, tp, &mut act);
+        act.values_only = false;
+        let mut at_other = ConstraintEval::new(n, nc);
+        sys.constraints(t, &other, &v, None, tp, &mut at_other);
+        assert_eq!(
+            act.active, at_other.active,
+            "{name}: activity, values of active rows"
+        );
+        for r in (0..nc).filter(|&r| at_other.active[r]) {
+            assert_eq!(
+                act.phi[r].to_bits(),
+                at_other.phi[r].to_bits(),
+                "{name}: Psi row {r}, values alone"
+            );
+        }
+        // every nonzero of a row lies in the column ranges it reports (Psi_q^T lambda is summed
+        // over them alone)
+        for r in 0..nc {
+            let [a, b] = full.cols[r].clone();
+            for (c, x) in full.jac[r * n..(r + 1) * n].iter().enumerate() {
+                assert!(
+                    *x == 0.0 || a.contains(&c) || b.contains(&c),
+                    "{name}: Psi_q[{r}][{c}] = {x} outside the row's columns {a:?}, {b:?}"
+                );
+            }
+        }
     }
     // the contacts' gap and tangential coordinate alone (the event functions) are those of their
     // full states, at the test state and at a second one

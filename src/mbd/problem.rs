@@ -39,9 +39,11 @@ impl Topology {
 /// integrator allocated once (n_q coordinates, n_c rows; matrices row-major).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ConstraintEval {
-    /// Psi, m or rad (evaluated on every row; `active` tells which rows are enforced).
+    /// Psi, m or rad (evaluated on every row unless `active_only`; `active` tells which rows are
+    /// enforced).
     pub phi: Vec<f64>,
-    /// Psi_q, n_c x n_q (every row, so that impacts can use the rows of inactive stops).
+    /// Psi_q, n_c x n_q (every row unless `active_only`, so that impacts can use the rows of
+    /// inactive stops).
     pub jac: Vec<f64>,
     /// Partial time derivative Psi_t (m/s or rad/s).
     pub phi_t: Vec<f64>,
@@ -62,6 +64,16 @@ pub struct ConstraintEval {
     /// converged, which needs only the residual. A problem may then leave `jac`, `phi_t`, `gamma`
     /// and `hess_lambda` as they are (and ignore `lambda`); one that fills them anyway is correct.
     pub values_only: bool,
+    /// Whether the rows of inactive constraints may be skipped (default false): the Newton
+    /// iteration of a step sets it, as it reads neither the values nor the gradients of a row it
+    /// does not enforce. A problem may then leave every buffer of an inactive row as it is except
+    /// `active`, which it must still write; one that fills them anyway is correct.
+    pub active_only: bool,
+    /// Per row, two column ranges of `jac` outside which its entries are zero (a row of a planar
+    /// pair of markers touches the coordinates of their two bodies only): products with the rows,
+    /// such as Psi_q^T lambda, may skip the other columns. Every row's first range is all of them
+    /// until a problem writes narrower ones; a problem that does not is correct.
+    pub cols: Vec<[std::ops::Range<usize>; 2]>,
 }
 
 impl ConstraintEval {
@@ -78,6 +90,8 @@ impl ConstraintEval {
             hess_lambda: vec![0.0; nq * nq],
             with_gamma: true,
             values_only: false,
+            active_only: false,
+            cols: vec![[0..nq, 0..0]; nc],
         }
     }
 

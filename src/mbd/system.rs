@@ -932,6 +932,10 @@ impl MbsProblem for System {
             for (k, c) in self.constraints.iter().enumerate() {
                 let r0 = self.row_start[k];
                 let nr = c.rows();
+                if out.active_only && !topo.active[k] {
+                    out.active[r0..r0 + nr].fill(false);
+                    continue;
+                }
                 let (si, sj) = (
                     self.marker_state(&fr, c.mi, q, v),
                     self.marker_state(&fr, c.mj, q, v),
@@ -975,11 +979,18 @@ impl MbsProblem for System {
             let r0 = self.row_start[k];
             let nr = c.rows();
             let on = topo.active[k];
+            if out.active_only && !on {
+                out.active[r0..r0 + nr].fill(false);
+                continue;
+            }
             let pair = [dofs(c.mi), dofs(c.mj)];
             for r in r0..r0 + nr {
                 for cols in pair.iter().flatten() {
                     out.jac[r * n + cols.start..r * n + cols.end].fill(0.0);
                 }
+                // (a marker on the ground has no columns; two markers of one body share theirs)
+                let [a, b] = pair.clone().map(|x| x.unwrap_or(0..0));
+                out.cols[r] = if a == b { [a, 0..0] } else { [a, b] };
             }
             let (si, sj) = (
                 self.marker_state(&fr, c.mi, q, v),

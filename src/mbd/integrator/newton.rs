@@ -136,8 +136,10 @@ pub(crate) fn try_step<P: MbsProblem>(
         // evaluation only if the residual is not met yet (it gives the same values)
         if it > 0 && converged {
             ws.ce.values_only = true;
+            ws.ce.active_only = true;
             p.constraints(t1, &st.q, &st.v, None, &st.topology, &mut ws.ce);
             ws.ce.values_only = false;
+            ws.ce.active_only = false;
             let res = ws.ce.scaled_residual();
             if res <= set.phi_tol {
                 ws.residual = res;
@@ -152,8 +154,10 @@ pub(crate) fn try_step<P: MbsProblem>(
         let lam = if need { Some(&st.lambda[..]) } else { None };
         // constraints first (the forces only when iterating on)
         ws.ce.with_gamma = false;
+        ws.ce.active_only = true;
         p.constraints(t1, &st.q, &st.v, lam, &st.topology, &mut ws.ce);
         ws.ce.with_gamma = true;
+        ws.ce.active_only = false;
         let res = ws.ce.scaled_residual();
         if it == set.max_newton || !res.is_finite() {
             break;
@@ -163,12 +167,15 @@ pub(crate) fn try_step<P: MbsProblem>(
         for (r, f) in ws.rhs[..n].iter_mut().zip(&ws.f) {
             *r -= f;
         }
+        // Psi_q^T lambda over the columns each row touches (the others add zeros)
         for r in 0..nc {
             let l = st.lambda[r];
             if ws.ce.active[r] && l != 0.0 {
                 let jr = &ws.ce.jac[r * n..(r + 1) * n];
-                for (x, j) in ws.rhs[..n].iter_mut().zip(jr) {
-                    *x += j * l;
+                for cols in ws.ce.cols[r].clone() {
+                    for (x, j) in ws.rhs[cols.clone()].iter_mut().zip(&jr[cols]) {
+                        *x += j * l;
+                    }
                 }
             }
         }
