@@ -7,7 +7,7 @@
 
 mod common;
 
-use flextrip::mbd::{Integrator, Recorder, Stop};
+use flextrip::mbd::{Integrator, Recorder, Settings, Stats, Stop};
 
 /// Test set reference y(1..7) at t = 0.03 s (subroutine SOLN of andrews.f).
 const REFERENCE: [f64; 7] = [
@@ -41,19 +41,22 @@ fn andrews_initial_accelerations_match_the_test_set() {
     }
 }
 
-#[test]
-fn andrews_angles_at_30_ms_agree_with_the_test_set_to_1e_5() {
+/// The worst relative error of the seven angles at 30 ms against the test set, and the integrator's
+/// statistics, with `settings` changed by `edit`.
+fn angles_at_30_ms(edit: impl FnOnce(&mut Settings)) -> (f64, Stats) {
     let model = common::model("andrews");
     let mut sys = model.build().unwrap();
     let rec = Recorder::new(&model, &sys).unwrap();
-    let mut integ = Integrator::new(&mut sys, model.settings.clone()).unwrap();
+    let mut settings = model.settings.clone();
+    edit(&mut settings);
+    let mut integ = Integrator::new(&mut sys, settings).unwrap();
     assert!(matches!(
         integ.advance_to(&mut sys, 0.03).unwrap(),
         Stop::Reached { .. }
     ));
     let mut y = Vec::new();
     rec.values(&sys, integ.state(), &mut y);
-    let stats = &integ.state().stats;
+    let stats = integ.state().stats.clone();
     let mut worst: f64 = 0.0;
     for (k, (got, want)) in y.iter().zip(REFERENCE).enumerate() {
         let rel = (got - want).abs() / want.abs();
@@ -64,6 +67,32 @@ fn andrews_angles_at_30_ms_agree_with_the_test_set_to_1e_5() {
         worst = worst.max(rel);
     }
     println!("worst relative error {worst:.2e}; stats {stats:?}");
+    (worst, stats)
+}
+
+#[test]
+fn andrews_angles_at_30_ms_agree_with_the_test_set_to_1e_5() {
+    let (worst, stats) = angles_at_30_ms(|_| {});
     assert!(worst < 1e-5);
+    assert!(stats.max_constraint_residual < 1e-10);
+}
+
+/// Without the multipliers' term in the Newton matrix the iteration converges to the same solution:
+/// the squeezer's steps reach its `h_max` of 1e-4 s, ten times the breaker's communication step, so
+/// the term weighs more here, and the result must still meet the test set.
+#[test]
+fn andrews_without_the_multipliers_hessian_agrees_with_the_test_set_as_well() {
+    let (worst, stats) = angles_at_30_ms(|s| s.constraint_hessian = false);
+    let (worst_full, stats_full) = angles_at_30_ms(|_| {});
+    println!(
+        "Newton iterations {} ({} with the term), builds {} ({}), steps {} ({})",
+        stats.newton_iterations,
+        stats_full.newton_iterations,
+        stats.jacobian_evaluations,
+        stats_full.jacobian_evaluations,
+        stats.steps,
+        stats_full.steps
+    );
+    assert!(worst < 1e-5, "{worst} ({worst_full} with the term)");
     assert!(stats.max_constraint_residual < 1e-10);
 }

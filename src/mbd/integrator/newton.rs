@@ -151,7 +151,12 @@ pub(crate) fn try_step<P: MbsProblem>(
                 return Ok(());
             }
         }
-        let lam = if need { Some(&st.lambda[..]) } else { None };
+        // the multipliers' Hessian only where the settings keep its term in the matrix
+        let lam = if need && set.constraint_hessian {
+            Some(&st.lambda[..])
+        } else {
+            None
+        };
         // constraints first (the forces only when iterating on)
         ws.ce.with_gamma = false;
         ws.ce.active_only = true;
@@ -196,10 +201,19 @@ pub(crate) fn try_step<P: MbsProblem>(
                 let terms = ws.mass[span.clone()]
                     .iter()
                     .zip(&ws.c[span.clone()])
-                    .zip(&ws.k[span.clone()])
-                    .zip(&ce.hess_lambda[span]);
-                for (x, (((m, c), k), hl)) in row[..n].iter_mut().zip(terms) {
-                    *x = m + cs * c + ks * (k + hl);
+                    .zip(&ws.k[span.clone()]);
+                if set.constraint_hessian {
+                    for (x, (((m, c), k), hl)) in
+                        row[..n].iter_mut().zip(terms.zip(&ce.hess_lambda[span]))
+                    {
+                        *x = m + cs * c + ks * (k + hl);
+                    }
+                } else {
+                    // (hess_lambda is not read: a workspace taken over from an integrator that
+                    // keeps the term may still hold one)
+                    for (x, ((m, c), k)) in row[..n].iter_mut().zip(terms) {
+                        *x = m + cs * c + ks * k;
+                    }
                 }
             }
             // Psi_q^T, read row by row of Psi_q (a column of it, read across the rows, is a

@@ -82,6 +82,15 @@ pub struct Settings {
     /// the instructions of the flexible 1.2 Ii trip, 0.825 x and 0.861 x rigid, with the contact
     /// angle about as far from an rtol 1e-8 reference as before.
     pub scaled_angles: bool,
+    /// Keep the multipliers' term d(Psi_q^T lambda)/dq / beta' in the Newton matrix, default true.
+    /// false leaves it out: the matrix is then an approximation of the iteration's Jacobian, as
+    /// the reused matrix already is, and Newton converges to the same solution within its
+    /// tolerance, only more slowly where the term matters. Against the mass term it weighs about
+    /// beta h^2 lambda / (m r) for a row carrying a force lambda on a body of mass m at a lever r
+    /// (an angle's row: its inertia m r^2 against lambda r): 1.8e-4 for the breaker's most loaded
+    /// link at a 10 us step (133 N, 1.5 g, 15 mm), 0.018 at its longest step of 100 us. Leaving it
+    /// out also spares the rows' Hessians at every rebuild (`docs/mbd-benchmarks.md`, Session 32).
+    pub constraint_hessian: bool,
 }
 
 impl Default for Settings {
@@ -103,6 +112,7 @@ impl Default for Settings {
             error_control: true,
             project_velocities: false,
             scaled_angles: true,
+            constraint_hessian: true,
         }
     }
 }
