@@ -32,6 +32,15 @@ pub struct FlatBody {
     coriolis: Vec<f64>,
     stiffness: Vec<f64>,
     damping: Vec<f64>,
+    geometric: Option<FlatGeometric>,
+}
+
+/// Row-major copies of a body's [`crate::flex::GeometricStiffness`] matrices (k x k each).
+#[derive(Clone, Debug)]
+struct FlatGeometric {
+    centrifugal: Vec<f64>,
+    acceleration: [Vec<f64>; 2],
+    node_forces: Vec<Vec<f64>>,
 }
 
 impl FlatBody {
@@ -57,7 +66,42 @@ impl FlatBody {
             coriolis: rows(&inv.coriolis),
             stiffness: rows(&body.modal_stiffness),
             damping: rows(&body.modal_damping),
+            geometric: body.geometric.as_ref().map(|g| FlatGeometric {
+                centrifugal: rows(&g.centrifugal),
+                acceleration: [rows(&g.acceleration[0]), rows(&g.acceleration[1])],
+                node_forces: g.node_forces.iter().map(|c| rows(&c.matrix)).collect(),
+            }),
         }
+    }
+
+    /// [`crate::flex::GeometricStiffness::assemble`] row-major into `out[..k * k]` (entry (r, c) at
+    /// r k + c), each entry the same sum in the same order: omega^2 K_c + a_x K_ax + a_y K_ay +
+    /// sum_i F_i K_i. False (and `out` untouched) when the body has no geometric stiffness.
+    pub fn geometric_stiffness(
+        &self,
+        omega: f64,
+        accel: Vec2,
+        forces: &[f64],
+        out: &mut [f64],
+    ) -> bool {
+        let Some(g) = &self.geometric else {
+            return false;
+        };
+        let kk = self.k * self.k;
+        let o = &mut out[..kk];
+        let terms = g.centrifugal[..kk]
+            .iter()
+            .zip(&g.acceleration[0][..kk])
+            .zip(&g.acceleration[1][..kk]);
+        for (x, ((kc, kx), ky)) in o.iter_mut().zip(terms) {
+            *x = omega * omega * kc + accel.x * kx + accel.y * ky;
+        }
+        for (m, f) in g.node_forces.iter().zip(forces) {
+            for (x, m) in o.iter_mut().zip(&m[..kk]) {
+                *x += f * m;
+            }
+        }
+        true
     }
 
     /// Number of modal coordinates k.
@@ -227,6 +271,26 @@ mod tests {
         body.elastic_forces(&q, &qd, &mut a[..k]);
         flat.elastic_forces::<NB>(&q, &qd, &mut b[..k]);
         assert!(same_bits(&a[..k], &b[..k]), "k = {k}");
+        // the geometric stiffness, row-major, with the frame-acceleration cases and one node force
+        // fewer than the body has cases (a missing force counts as zero)
+        let g = body
+            .geometric
+            .as_ref()
+            .expect("the test body has geometric stiffness");
+        assert!(g.node_forces.len() >= 2, "k = {k}: node-force cases");
+        let forces: Vec<f64> = (0..g.node_forces.len() - 1)
+            .map(|i| 3.0 - 1.7 * i as f64)
+            .collect();
+        let accel = Vec2::new(120.0, -35.0);
+        let mut kg = DMat::zeros(k, k);
+        g.assemble(theta_dot, accel, &forces, &mut kg);
+        let mut flat_kg = vec![f64::NAN; k * k];
+        assert!(flat.geometric_stiffness(theta_dot, accel, &forces, &mut flat_kg));
+        let rows: Vec<f64> = (0..k)
+            .flat_map(|r| (0..k).map(move |c| (r, c)))
+            .map(|(r, c)| kg[(r, c)])
+            .collect();
+        assert!(same_bits(&rows, &flat_kg), "k = {k}: geometric stiffness");
     }
 
     #[test]
@@ -243,9 +307,10 @@ mod tests {
         )
         .unwrap();
         for modes in 1..=8 {
-            let body = Reduction::new(&[0], &[], ModeSelection::Count(modes))
-                .reduce("beam", &beam)
-                .unwrap();
+            let mut red = Reduction::new(&[0], &[], ModeSelection::Count(modes));
+            // axial end loads at the tip and at the kink, for the geometric stiffness
+            red.geometric = Some(vec![(8, Vec2::new(1.0, 0.0)), (4, Vec2::new(0.6, 0.8))]);
+            let body = red.reduce("beam", &beam).unwrap();
             assert_eq!(body.mode_count(), modes);
             match body.mode_count() + 3 {
                 4 => kernels_match::<4>(&body),

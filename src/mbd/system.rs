@@ -54,7 +54,8 @@ pub struct FlexPart {
 #[derive(Clone, Debug)]
 struct FlexWork {
     m: DMat,
-    kg: DMat,
+    /// The geometric stiffness, k x k row-major.
+    kg: Vec<f64>,
     f: Vec<f64>,
 }
 
@@ -113,15 +114,13 @@ impl FlexPart {
         self.reduced.mode_count()
     }
 
-    /// Writes the geometric stiffness for spin rate `omega` (rad/s) into `kg`; false when off.
-    fn geometric(&self, omega: f64, kg: &mut DMat) -> bool {
-        match (&self.reduced.geometric, self.geometric_stiffening) {
-            (Some(g), true) => {
-                g.assemble(omega, Vec2::zeros(), &self.preload_forces, kg);
-                true
-            }
-            _ => false,
-        }
+    /// Writes the geometric stiffness for spin rate `omega` (rad/s) into `kg` (k x k, row-major);
+    /// false when off.
+    fn geometric(&self, omega: f64, kg: &mut [f64]) -> bool {
+        self.geometric_stiffening
+            && self
+                .flat
+                .geometric_stiffness(omega, Vec2::zeros(), &self.preload_forces, kg)
     }
 }
 
@@ -320,7 +319,7 @@ impl System {
             unit_curvature: None,
             work: RefCell::new(FlexWork {
                 m: DMat::zeros(n, n),
-                kg: DMat::zeros(k, k),
+                kg: vec![0.0; k * k],
                 f: vec![0.0; n],
             }),
         });
@@ -608,7 +607,7 @@ impl System {
         }
         if p.geometric(vb[2], &mut w.kg) {
             for r in 0..k {
-                let x: f64 = (0..k).map(|c| w.kg[(r, c)] * qb[3 + c]).sum();
+                let x: f64 = (0..k).map(|c| w.kg[r * k + c] * qb[3 + c]).sum();
                 f[i + 3 + r] -= x;
             }
         }
@@ -686,7 +685,7 @@ impl System {
                 let col = i + 3 + c;
                 let mut kk = body.modal_stiffness[(r, c)] - td * td * inv.modal_mass[(r, c)];
                 if geo {
-                    kk += w.kg[(r, c)];
+                    kk += w.kg[r * k + c];
                 }
                 km[row * n + col] += kk;
                 cm[row * n + col] += body.modal_damping[(r, c)] + 2.0 * td * inv.coriolis[(r, c)];
