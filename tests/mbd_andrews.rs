@@ -77,9 +77,9 @@ fn andrews_angles_at_30_ms_agree_with_the_test_set_to_1e_5() {
     assert!(stats.max_constraint_residual < 1e-10);
 }
 
-/// Without the multipliers' term in the Newton matrix the iteration converges to the same solution:
-/// the squeezer's steps reach its `h_max` of 1e-4 s, ten times the breaker's communication step, so
-/// the term weighs more here, and the result must still meet the test set.
+/// Without the multipliers' term in the Newton matrix the iteration must converge to the same
+/// solution on a second model besides the breaker, for which the term was measured: the squeezer's
+/// result must still meet the test set.
 #[test]
 fn andrews_without_the_multipliers_hessian_agrees_with_the_test_set_as_well() {
     let (worst, stats) = angles_at_30_ms(|s| s.constraint_hessian = false);
