@@ -146,13 +146,14 @@ fn run() -> Result<(), String> {
     );
     println!(
         "  steps {}, rejected {}, Newton iterations {}, Newton matrix builds {} ({} refactorized \
-         in the kept order), events {}",
+         in the kept order), events {} ({} smooth)",
         end.steps - base.steps,
         end.rejected_steps - base.rejected_steps,
         end.newton_iterations - base.newton_iterations,
         end.jacobian_evaluations - base.jacobian_evaluations,
         end.refactorizations - base.refactorizations,
-        end.events - base.events
+        end.events - base.events,
+        end.smooth_events - base.smooth_events
     );
     // FNV-1a over the serialized state after the 800 doSteps (the FMU state's bytes): equal digests
     // mean a change left every bit of the trip as it was

@@ -607,6 +607,13 @@ fn mccb_trip_mechanism_opens_inside_the_design_ranges_flexible_and_rigid() {
 /// deeper than the edge, stays blocked (carries nothing). Without the flank the latch passed through T
 /// onto its rest stop; without the face's memory of T behind it the face read the 2.1 mm as a Hertz
 /// force of about 1e6 N.
+///
+/// At tolerances a hundred times tighter than the file's: the latch hops on the flank (steel on
+/// steel, restitution 0.3) from about 15 ms on, and how fast the hops die out is not resolved at the
+/// file's tolerances. Measured in session 33 (flank force sampled every 50 us): at 1e-2 and 1e-3 of
+/// them the latch is at rest on the flank from 26.5 ms on, with or without the integrator's restarts
+/// after smooth events; at the file's tolerances it still hopped at 31 to 45 ms, depending on those
+/// restarts and on the output points, so a check at 31 ms there tested the chance of the hops.
 #[test]
 fn after_the_trip_the_latch_rests_with_its_flank_on_the_cradle_tip() {
     for opts in [BuildOptions::default(), rigid()] {
@@ -617,7 +624,11 @@ fn after_the_trip_the_latch_rests_with_its_flank_on_the_cradle_tip() {
         let c_face = sys.contact_index("latch_face").unwrap();
         let c_flank = sys.contact_index("latch_flank").unwrap();
         let latch_dof = sys.body_dof(sys.body_index("latch").unwrap());
-        let mut integ = Integrator::new(&mut sys, model.settings.clone()).unwrap();
+        let mut set = model.settings.clone();
+        set.rtol *= 1e-2;
+        set.atol_q *= 1e-2;
+        set.atol_v *= 1e-2;
+        let mut integ = Integrator::new(&mut sys, set).unwrap();
         let latch0 = integ.state().q[latch_dof + 2];
         while let Stop::Event { .. } = integ.advance_to(&mut sys, T_END).unwrap() {}
         let st = integ.state();

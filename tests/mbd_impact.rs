@@ -47,6 +47,8 @@ fn rigid_stop_is_hit_at_the_analytic_time_and_rebounds_with_the_restitution() {
     );
     assert!((events[1].1 - E * E * v1).abs() < 1e-8 * v1);
     assert!(integ.state().stats.max_constraint_residual < 1e-10);
+    // an impact on a rigid stop jumps the velocities: not a smooth event
+    assert_eq!(integ.state().stats.smooth_events, 0);
 }
 
 #[test]
@@ -73,6 +75,59 @@ fn compliant_contact_begins_at_the_analytic_time_and_rebounds_near_the_restituti
     assert!((events[0].0 - t1).abs() < 1e-9);
     assert!((events[0].1 + v1).abs() < 1e-8 * v1);
     assert!((ratio - E).abs() < 0.05 * E, "{ratio}");
+    // the contact's force is zero where its gap closes and opens: both events are smooth, and the
+    // integrator crosses them without a restart
+    assert_eq!(integ.state().stats.smooth_events, 2);
+}
+
+/// The contact's beginning and end are smooth events, crossed without a restart: the rebound speed,
+/// the instant the contact ends and the height in the free flight after it are as close to a run at
+/// tolerances a thousand times tighter as with a restart after each event (measured: 3.77e-7 s,
+/// 7.7e-4 m/s and 3.45e-4 m without the restarts, 3.79e-7 s, 7.9e-4 m/s and 3.56e-4 m with them).
+#[test]
+fn a_compliant_contact_is_crossed_without_a_restart_as_accurately_as_with_one() {
+    let run = |scale: f64, smooth: bool| {
+        let model = common::model("falling_contact");
+        let mut sys = model.build().unwrap();
+        let mut set = model.settings.clone();
+        set.rtol *= scale;
+        set.atol_q *= scale;
+        set.atol_v *= scale;
+        set.smooth_events = smooth;
+        let mut integ = Integrator::new(&mut sys, set).unwrap();
+        let mut events = Vec::new();
+        while events.len() < 2 {
+            match integ.advance_to(&mut sys, 1.0).unwrap() {
+                Stop::Event { t, .. } => events.push((t, integ.state().v[1])),
+                Stop::Reached { .. } => break,
+            }
+        }
+        // and on through the free flight after the rebound
+        integ.advance_to(&mut sys, 0.9).unwrap();
+        let st = integ.state();
+        ([events[1].0, events[1].1, st.q[1]], st.stats.clone())
+    };
+    let (reference, _) = run(1e-3, true);
+    let (smooth, stats) = run(1.0, true);
+    let (restarted, stats_restarted) = run(1.0, false);
+    let dev = |x: [f64; 3]| [0, 1, 2].map(|k| (x[k] - reference[k]).abs());
+    let (d, d_restarted) = (dev(smooth), dev(restarted));
+    println!(
+        "end of contact, rebound speed, height at 0.9 s: reference {reference:?}; deviations without \
+         restarts {d:?} ({stats:?}), with restarts {d_restarted:?} ({stats_restarted:?})"
+    );
+    assert_eq!((stats.smooth_events, stats_restarted.smooth_events), (2, 0));
+    for k in 0..3 {
+        assert!(
+            d[k] <= 1.1 * d_restarted[k],
+            "quantity {k}: {d:?} against {d_restarted:?}"
+        );
+    }
+    // and both at the accuracy the file's tolerances ask for
+    assert!(
+        d[0] < 1e-6 && d[1] < 1e-3 * reference[1] && d[2] < 1e-3,
+        "{d:?}"
+    );
 }
 
 /// A plastic impact (restitution 0) makes the stop active; when the applied forces already pull the

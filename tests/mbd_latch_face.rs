@@ -30,8 +30,9 @@ fn block_slides_off_the_latch_face_at_the_analytic_time() {
 }
 
 /// Steps, rejected steps and the largest jump of the face force between output samples of the
-/// block sliding off the face of `model` (0.2 s, 1 ms samples), and the block's final height.
-fn slide_off(edge: f64) -> (u64, u64, f64, f64) {
+/// block sliding off the face of `model` (0.2 s, 1 ms samples), the block's final height, and the
+/// events and smooth events of the run.
+fn slide_off(edge: f64) -> (u64, u64, f64, f64, (u64, u64)) {
     let mut model = common::model("latch_edge");
     model.contacts[0].edge = edge;
     let mut sys = model.build().unwrap();
@@ -51,18 +52,29 @@ fn slide_off(edge: f64) -> (u64, u64, f64, f64) {
         f_last = f;
     }
     let st = integ.state();
-    (st.stats.steps, st.stats.rejected_steps, jump, st.q[1])
+    (
+        st.stats.steps,
+        st.stats.rejected_steps,
+        jump,
+        st.q[1],
+        (st.stats.events, st.stats.smooth_events),
+    )
 }
 
 #[test]
 fn rounded_face_end_releases_the_block_without_a_step_size_collapse_issue_5() {
     let m_g = 0.1 * 9.81;
-    let (steps, rejected, jump, y) = slide_off(2e-3);
-    let (steps0, rejected0, jump0, _) = slide_off(0.0);
+    let (steps, rejected, jump, y, events) = slide_off(2e-3);
+    let (steps0, rejected0, jump0, _, events0) = slide_off(0.0);
     println!(
-        "rounded edge: {steps} steps, {rejected} rejected, largest force change per ms {jump:.4} N; \
-         sharp edge: {steps0} steps, {rejected0} rejected, {jump0:.4} N"
+        "rounded edge: {steps} steps, {rejected} rejected, largest force change per ms {jump:.4} N, \
+         (events, smooth) {events:?}; sharp edge: {steps0} steps, {rejected0} rejected, {jump0:.4} N, \
+         {events0:?}"
     );
+    // the rounded end takes the force to zero at the face end: nothing jumps there, and the
+    // integrator goes on without a restart; at the sharp end the force drops and it restarts
+    assert!(events.0 >= 1 && events.1 == events.0, "{events:?}");
+    assert!(events0.0 >= 1 && events0.1 < events0.0, "{events0:?}");
     // the block left the face and fell (0.2 s - t_off of free fall below the face)
     assert!(y < -0.05, "block height {y}");
     // the face force falls to zero over the 2 mm edge (about 2 ms at 0.9 m/s): never the full m g at once

@@ -146,6 +146,14 @@ pub struct EventResponse {
     /// speed; read from its sign, a micro-bounce that ends within the next step would hide the next
     /// approach. `false` for a genuine crossing (contact gaps, switches, stop activation and release).
     pub rearm: bool,
+    /// Nothing jumps at the event: with the topology unchanged and no impact, the forces are
+    /// continuous functions of the state across it (a compliant contact's gap: its force
+    /// k delta^e (1 + chi d(delta)/dt) is zero where the gap closes or opens, whatever the recorded
+    /// approach speed in chi). The integrator then goes on with its step history, accelerations
+    /// and Newton matrix, as after any other step, instead of restarting (consistent
+    /// accelerations, a~ = a, no step history, h <= h_init). A problem that adds forces of its own
+    /// may claim it only where those are continuous at the event too.
+    pub smooth: bool,
 }
 
 /// The sum over `cols` of `term(j)`, the products of a row of length `n` with a vector whose other

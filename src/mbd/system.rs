@@ -1066,7 +1066,12 @@ impl MbsProblem for System {
                 }
                 // the point is at the surface level: in front of the face from here on
                 set_blocked(topo, c, false);
-                EventResponse::default()
+                // the contact's force is zero at its gap's zero, blocked or not, whatever the
+                // approach speed recorded for its damping: the forces are continuous here
+                EventResponse {
+                    smooth: true,
+                    ..EventResponse::default()
+                }
             }
             EventSource::FaceStart(c) | EventSource::FaceEnd(c) => {
                 // at a face end, entering or leaving: deeper than the edge radius, the point has
@@ -1075,7 +1080,12 @@ impl MbsProblem for System {
                 let ct = &self.contacts[c];
                 let behind = ct.behind_face(&ct.state(&self.markers, q, v));
                 set_blocked(topo, c, behind);
-                EventResponse::default()
+                // a rounded end's smoothstep takes the force to zero at the face end itself, so
+                // it is continuous there, in front of the face or behind it; a sharp end drops it
+                EventResponse {
+                    smooth: ct.edge > 0.0,
+                    ..EventResponse::default()
+                }
             }
             EventSource::Stop(s) => {
                 let sd = &self.stops[s];
@@ -1086,6 +1096,7 @@ impl MbsProblem for System {
                         topology_changed: true,
                         impact: None,
                         rearm: false,
+                        smooth: false,
                     };
                 }
                 let mut rows = [Row::default(); 1];
@@ -1104,6 +1115,7 @@ impl MbsProblem for System {
                         topology_changed: true,
                         impact: None,
                         rearm: false,
+                        smooth: false,
                     }
                 } else {
                     // after the jump the gap opens at `rebound` >= rest_speed > 0: its function is
@@ -1112,6 +1124,7 @@ impl MbsProblem for System {
                         topology_changed: false,
                         impact: Some((self.row_start[k], rebound)),
                         rearm: true,
+                        smooth: false,
                     }
                 }
             }
@@ -1127,6 +1140,7 @@ impl MbsProblem for System {
                     topology_changed: !(sw.activate.is_empty() && sw.deactivate.is_empty()),
                     impact: None,
                     rearm: false,
+                    smooth: false,
                 }
             }
         }

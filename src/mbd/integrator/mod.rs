@@ -532,9 +532,13 @@ impl Integrator {
         let before = self.state.topology.clone();
         let st = &mut self.state;
         let resp = p.handle_event(i, st.t, &st.q, &st.v, &st.lambda, &mut st.topology);
+        let smooth = self.settings.smooth_events
+            && resp.smooth
+            && !resp.topology_changed
+            && resp.impact.is_none();
         if resp.topology_changed || resp.impact.is_some() {
             self.make_consistent(p, resp.impact, resp.topology_changed)?;
-        } else {
+        } else if !smooth {
             // forces may jump (a latch face ends): consistent accelerations and a~ = a
             consistent::solve_accelerations(p, &mut self.state, &mut self.ws, false)?;
         }
@@ -589,9 +593,16 @@ impl Integrator {
             self.state.stats.events += 1;
         }
         // restart: forces, accelerations or the topology may jump at an event, so the step history
-        // is void and the step starts small again (at most h_init); it grows back from there
-        self.state.h_last = 0.0;
-        self.state.h = self.state.h.min(self.settings.h_init);
+        // is void and the step starts small again (at most h_init); it grows back from there. Not
+        // after a smooth event that released nothing: the step to the located time is then a step
+        // like any other (its accelerations satisfy the equations of motion at its end, which the
+        // event left as they were), and the next one follows it at the proposed size
+        if smooth && released.is_empty() {
+            self.state.stats.smooth_events += 1;
+        } else {
+            self.state.h_last = 0.0;
+            self.state.h = self.state.h.min(self.settings.h_init);
+        }
         Ok(Stop::Event {
             t: self.state.t,
             index: i,

@@ -91,6 +91,18 @@ pub struct Settings {
     /// link at a 10 us step (133 N, 1.5 g, 15 mm), 0.018 at its longest step of 100 us. Leaving it
     /// out also spares the rows' Hessians at every rebuild (`docs/mbd-benchmarks.md`, Session 32).
     pub constraint_hessian: bool,
+    /// Go on without a restart after a smooth event ([`crate::mbd::EventResponse::smooth`]: a
+    /// compliant contact's gap closing or opening, a rounded face end), default true: its forces
+    /// are continuous there, so the step to the located time is an ordinary step and the step
+    /// history, accelerations and Newton matrix stay valid. false restarts after every event
+    /// (consistent accelerations, a~ = a, no step history, h <= h_init), as before session 33.
+    /// Measured on the breaker (docs/mbd-benchmarks.md, Session 33): 30 of the 48 events of the
+    /// flexible 1.2 Ii trip are smooth, and it takes 0.961 x the instructions, with the contact
+    /// angle of the open-loop trips as close to rtol 1e-8 references as with the restarts or
+    /// closer. A falling ball's compliant contact (tests/mbd_impact.rs) comes out as accurate
+    /// either way; the latch hopping on its flank after a trip is resolved no better either way
+    /// at the breaker's tolerances (rms 0.49 against 0.36 deg from a tight run).
+    pub smooth_events: bool,
 }
 
 impl Default for Settings {
@@ -113,6 +125,7 @@ impl Default for Settings {
             project_velocities: false,
             scaled_angles: true,
             constraint_hessian: true,
+            smooth_events: true,
         }
     }
 }

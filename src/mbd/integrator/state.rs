@@ -23,6 +23,10 @@ pub struct Stats {
     pub refactorizations: u64,
     /// Located and handled events.
     pub events: u64,
+    /// Of these, the smooth ones ([`crate::mbd::EventResponse::smooth`]) after which the
+    /// integrator went on without a restart.
+    #[serde(default)]
+    pub smooth_events: u64,
     /// Located events whose step, taken again from the start of the step, did not converge again:
     /// the converged step of the location was kept instead.
     #[serde(default)]
