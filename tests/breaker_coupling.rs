@@ -205,6 +205,27 @@ fn a_spring_parameter_without_its_spring_in_the_model_is_an_error() {
     );
 }
 
+#[test]
+fn the_main_contacts_and_the_latch_face_must_locate_their_openings() {
+    // the latch release is read from the latch face's opening, the contact separation from the
+    // main contacts': a model file that does not locate them is refused with the reason
+    for (name, what) in [
+        ("contact_K", "contact separation"),
+        ("latch_face", "latch release"),
+    ] {
+        let mut m = model();
+        let c = m.contacts.iter_mut().find(|c| c.name == name).unwrap();
+        c.opening_event = false;
+        let e = Breaker::new(Params::default(), &m).expect_err("refused");
+        assert!(
+            e.to_string()
+                .contains(&format!("contact `{name}`: opening_event = false"))
+                && e.to_string().contains(what),
+            "{e}"
+        );
+    }
+}
+
 /// A master that ends its communication step at a current zero (the voltage-coupled master of
 /// scenario (c) does) passes the slope (0 - i0) / h. In the breaker, i0 + di (t1 - t0) then comes
 /// out at the round-off of the current and the times instead of zero, and of either sign: when it

@@ -130,6 +130,36 @@ fn a_compliant_contact_is_crossed_without_a_restart_as_accurately_as_with_one() 
     );
 }
 
+/// With `opening_event = false` only the contact's beginning is located: the end of the contact is
+/// stepped over (the force is zero there, and C1 in the penetration at the exponent 1.5), and the
+/// flight after the rebound comes out as with the end located, at the accuracy of the tolerances.
+#[test]
+fn a_contact_without_its_opening_event_rebounds_as_with_it() {
+    let run = |opening: bool| {
+        let mut model = common::model("falling_contact");
+        model.contacts[0].opening_event = opening;
+        let mut sys = model.build().unwrap();
+        let mut integ = Integrator::new(&mut sys, model.settings.clone()).unwrap();
+        let mut events = 0;
+        while let Stop::Event { .. } = integ.advance_to(&mut sys, 0.9).unwrap() {
+            events += 1;
+        }
+        let st = integ.state();
+        (events, st.q[1], st.v[1])
+    };
+    let (events, y, v) = run(false);
+    let (events_located, y_located, v_located) = run(true);
+    println!(
+        "without the opening event: {events} events, y(0.9 s) {y:.9} m, v {v:.9} m/s; with it: \
+         {events_located} events, {y_located:.9} m, {v_located:.9} m/s"
+    );
+    assert_eq!((events, events_located), (1, 2));
+    // they differ by 4.7e-6 m and 1.1e-5 m/s; both are about 3.5e-4 m from a tight reference (the
+    // test above)
+    assert!((y - y_located).abs() < 5e-5, "height");
+    assert!((v - v_located).abs() < 1e-4, "speed");
+}
+
 /// A plastic impact (restitution 0) makes the stop active; when the applied forces already pull the
 /// body off the stop at that instant, the multiplier of the new active row pulls from the start and
 /// its lift-off event (a sign change of -lambda) can never fire. The integrator must release the stop

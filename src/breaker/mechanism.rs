@@ -839,6 +839,24 @@ impl Mechanism {
         let bimetal = body("bimetal")?;
         let modes = |b: usize| sys.flex_part(b).map_or(0, |p| p.reduced.mode_count());
         let latch_face = contact("latch_face")?;
+        let contact_k = contact("contact_K")?;
+        // the latch release is read from the latch face's opening and the contact separation from
+        // the main contacts' (`Mechanism::on_event`): both must be located
+        for c in [latch_face, contact_k] {
+            let ct = &sys.contacts[c];
+            if !ct.opening_event {
+                return Err(MechanismError::Model(format!(
+                    "contact `{}`: opening_event = false, but the breaker locates the {} on its \
+                     opening",
+                    ct.name,
+                    if c == latch_face {
+                        "latch release"
+                    } else {
+                        "contact separation"
+                    }
+                )));
+            }
+        }
         let latch_dir = {
             let face = &sys.contacts[latch_face];
             let zero = vec![0.0; sys.q0.len()];
@@ -853,7 +871,7 @@ impl Mechanism {
             arm_dof: sys.body_dof(arm),
             arm_modes: modes(arm),
             k_marker: marker("arm/K")?,
-            contact_k: contact("contact_K")?,
+            contact_k,
             latch_face,
             latch_dir,
             pole: marker("armature/pole")?,

@@ -70,6 +70,10 @@ pub struct Contact {
     /// sliding off the face sees its force vanish continuously (a sharp edge makes the force jump
     /// from F_n to 0 and collapses the step size). Typ. 0.05 .. 0.2 mm (the radius of the edge).
     pub edge: f64,
+    /// Whether the instant the gap opens is located as an event (its closing always is: it records
+    /// the approach speed of the damping law). The opening changes no force (the force is zero
+    /// there whatever its state), so it is needed only where someone wants the instant itself.
+    pub opening_event: bool,
 }
 
 /// A contact evaluated at a configuration.
@@ -351,6 +355,7 @@ mod tests {
             friction_speed: 1e-3,
             face: None,
             edge: 0.0,
+            opening_event: true,
         };
         let (f, dfd, dfdd) = c.normal_force(1e-4, 0.0, 1.0);
         assert!((f - 1e6 * 1e-6).abs() < 1e-12);

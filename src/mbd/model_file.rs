@@ -401,6 +401,9 @@ pub struct ContactSpec {
     /// Rounded face-end length over which the force ramps to zero, m (default 0: sharp edge).
     #[serde(default)]
     pub edge: f64,
+    /// Locate the gap's opening as an event (default true; its closing always is).
+    #[serde(default = "yes")]
+    pub opening_event: bool,
 }
 
 /// A rigid stop with Newton's impact law.
@@ -1014,6 +1017,7 @@ impl ModelFile {
                 friction_speed: positive(f("friction_speed"), c.friction_speed)?,
                 face: c.face.map(|[a, b]| (a, b)),
                 edge: c.edge,
+                opening_event: c.opening_event,
             });
         }
         for (k, s) in self.stops.iter().enumerate() {

@@ -1039,6 +1039,9 @@ impl MbsProblem for System {
 
     fn event_direction(&self, i: usize) -> Direction {
         match self.events[i] {
+            // the closing of a gap records the approach speed; its opening changes nothing, and is
+            // located only where the model asks for the instant
+            EventSource::ContactGap(c) if !self.contacts[c].opening_event => Direction::Falling,
             EventSource::ContactGap(_) | EventSource::FaceStart(_) | EventSource::FaceEnd(_) => {
                 Direction::Both
             }

@@ -97,7 +97,8 @@ pub struct Settings {
     /// history, accelerations and Newton matrix stay valid. false restarts after every event
     /// (consistent accelerations, a~ = a, no step history, h <= h_init), as before session 33.
     /// Measured on the breaker (docs/mbd-benchmarks.md, Session 33): 30 of the 48 events of the
-    /// flexible 1.2 Ii trip are smooth, and it takes 0.961 x the instructions, with the contact
+    /// flexible 1.2 Ii trip were smooth (18 of 36 once its file no longer located the openings of
+    /// ten contacts, `opening_event`), and it took 0.961 x the instructions, with the contact
     /// angle of the open-loop trips as close to rtol 1e-8 references as with the restarts or
     /// closer. A falling ball's compliant contact (tests/mbd_impact.rs) comes out as accurate
     /// either way; the latch hopping on its flank after a trip is resolved no better either way
