@@ -610,10 +610,11 @@ fn mccb_trip_mechanism_opens_inside_the_design_ranges_flexible_and_rigid() {
 ///
 /// At tolerances a hundred times tighter than the file's: the latch hops on the flank (steel on
 /// steel, restitution 0.3) from about 15 ms on, and how fast the hops die out is not resolved at the
-/// file's tolerances. Measured in session 33 (flank force sampled every 50 us): at 1e-2 and 1e-3 of
+/// file's tolerances. Measured in session 33 (flank force sampled every 50 us, flexible): at 1e-2 of
 /// them the latch is at rest on the flank from 26.5 ms on, with or without the integrator's restarts
-/// after smooth events; at the file's tolerances it still hopped at 31 to 45 ms, depending on those
-/// restarts and on the output points, so a check at 31 ms there tested the chance of the hops.
+/// after smooth events (and at 1e-3 with them); at the file's tolerances it still hopped at 31 to 45
+/// ms, depending on those restarts and on the output points, so a check at 31 ms there tested the
+/// chance of the hops.
 #[test]
 fn after_the_trip_the_latch_rests_with_its_flank_on_the_cradle_tip() {
     for opts in [BuildOptions::default(), rigid()] {
