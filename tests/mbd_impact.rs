@@ -51,33 +51,42 @@ fn rigid_stop_is_hit_at_the_analytic_time_and_rebounds_with_the_restitution() {
     assert_eq!(integ.state().stats.smooth_events, 0);
 }
 
+/// The contact's beginning located with steps lies within 1e-9 s of the analytic instant; located
+/// on the interpolant (the default) 1.45e-9 s from it: the step that crosses carries the contact
+/// force after the crossing, which the cubic interpolant through its two ends follows only
+/// approximately (the free flight before it alone would be reproduced exactly).
 #[test]
 fn compliant_contact_begins_at_the_analytic_time_and_rebounds_near_the_restitution() {
-    let model = common::model("falling_contact");
-    let mut sys = model.build().unwrap();
-    let mut integ = Integrator::new(&mut sys, model.settings.clone()).unwrap();
-    let t1 = (2.0 * H / G).sqrt();
-    let v1 = (2.0 * G * H).sqrt();
-    let mut events = Vec::new();
-    while events.len() < 2 {
-        match integ.advance_to(&mut sys, 1.0).unwrap() {
-            Stop::Event { t, .. } => events.push((t, integ.state().v[1])),
-            Stop::Reached { .. } => break,
+    for (interpolant, dt) in [(false, 1e-9), (true, 2e-9)] {
+        let model = common::model("falling_contact");
+        let mut sys = model.build().unwrap();
+        let mut set = model.settings.clone();
+        set.interpolant_location = interpolant;
+        let mut integ = Integrator::new(&mut sys, set).unwrap();
+        let t1 = (2.0 * H / G).sqrt();
+        let v1 = (2.0 * G * H).sqrt();
+        let mut events = Vec::new();
+        while events.len() < 2 {
+            match integ.advance_to(&mut sys, 1.0).unwrap() {
+                Stop::Event { t, .. } => events.push((t, integ.state().v[1])),
+                Stop::Reached { .. } => break,
+            }
         }
+        let ratio = events[1].1 / v1;
+        println!(
+            "on the interpolant {interpolant}: contact from {:.12} s (analytic {t1:.12}) to {:.9} \
+             s, rebound ratio {ratio:.4} (nominal {E}); {:?}",
+            events[0].0,
+            events[1].0,
+            integ.state().stats
+        );
+        assert!((events[0].0 - t1).abs() < dt, "{} s", events[0].0 - t1);
+        assert!((events[0].1 + v1).abs() < 1e-8 * v1);
+        assert!((ratio - E).abs() < 0.05 * E, "{ratio}");
+        // the contact's force is zero where its gap closes and opens: both events are smooth, and
+        // the integrator crosses them without a restart
+        assert_eq!(integ.state().stats.smooth_events, 2);
     }
-    let ratio = events[1].1 / v1;
-    println!(
-        "contact from {:.12} s (analytic {t1:.12}) to {:.9} s, rebound ratio {ratio:.4} (nominal {E}); {:?}",
-        events[0].0,
-        events[1].0,
-        integ.state().stats
-    );
-    assert!((events[0].0 - t1).abs() < 1e-9);
-    assert!((events[0].1 + v1).abs() < 1e-8 * v1);
-    assert!((ratio - E).abs() < 0.05 * E, "{ratio}");
-    // the contact's force is zero where its gap closes and opens: both events are smooth, and the
-    // integrator crosses them without a restart
-    assert_eq!(integ.state().stats.smooth_events, 2);
 }
 
 /// The contact's beginning and end are smooth events, crossed without a restart: the rebound speed,

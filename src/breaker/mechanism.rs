@@ -496,6 +496,9 @@ impl MbsProblem for Driven<'_> {
     fn is_inactive_gap(&self, i: usize, topo: &Topology) -> bool {
         self.sys.is_inactive_gap(i, topo)
     }
+    fn event_on_interpolant(&self, i: usize, topo: &Topology) -> bool {
+        self.sys.event_on_interpolant(i, topo)
+    }
     fn coordinate_owners(&self) -> Vec<(String, std::ops::Range<usize>)> {
         self.sys.coordinate_owners()
     }

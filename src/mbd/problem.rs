@@ -325,6 +325,14 @@ pub trait MbsProblem {
     fn is_inactive_gap(&self, _i: usize, _topo: &Topology) -> bool {
         false
     }
+    /// Whether event function i, in topology `topo`, is a function of the positions and velocities
+    /// that the step's interpolant follows (a gap, a face coordinate), so that the integrator may
+    /// locate it there ([`crate::mbd::Settings::interpolant_location`]); false (the default) has it
+    /// located with steps, as a function of the multipliers must be (a resting stop's normal force:
+    /// the interpolant takes the multipliers linear over the step, and they are not).
+    fn event_on_interpolant(&self, _i: usize, _topo: &Topology) -> bool {
+        false
+    }
     /// The named parts that own the coordinates (a body and the range of its coordinates), for
     /// messages that say where something happens; the default names none.
     fn coordinate_owners(&self) -> Vec<(String, Range<usize>)> {

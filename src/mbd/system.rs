@@ -1156,6 +1156,18 @@ impl MbsProblem for System {
         }
     }
 
+    /// Gaps and face coordinates, and a free stop's gap; not a resting stop's normal force (its
+    /// multiplier) nor a user switch (whose function may read the multipliers).
+    fn event_on_interpolant(&self, i: usize, topo: &Topology) -> bool {
+        match self.events[i] {
+            EventSource::ContactGap(_) | EventSource::FaceStart(_) | EventSource::FaceEnd(_) => {
+                true
+            }
+            EventSource::Stop(_) => self.is_inactive_gap(i, topo),
+            EventSource::Switch(_) => false,
+        }
+    }
+
     fn angle_radii(&self) -> Vec<f64> {
         let mut r = vec![0.0; self.nq];
         for (k, &d) in self.body_dofs.iter().enumerate() {

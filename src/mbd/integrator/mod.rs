@@ -1,10 +1,13 @@
 //! The generalized-alpha integrator of DESIGN section 6 for the index-3 DAE of Eq. (6): Newton on the
 //! accelerations with Jacobian reuse ([`newton`]), a local error estimate with step-size control,
-//! internal steps that land exactly on the requested end time, events located on the discrete solution
-//! by the Illinois method to `event_tol` (Eq. (8) sign changes), the step cut there (taken again from
-//! the start of the step; if that does not converge, the location's converged step of that size is
-//! kept), the topology switched (Eq. (7)) and positions, velocities, accelerations and multipliers
-//! made consistent again ([`consistent`]). The integrator knows only [`MbsProblem`].
+//! internal steps that land exactly on the requested end time, events (Eq. (8) sign changes) located
+//! by the Illinois method to `event_tol`, on the step's interpolant for gaps and face coordinates
+//! (an impact's refined with steps where the step to it ends off the crossing) and with steps for
+//! a resting stop's lift-off ([`Settings::interpolant_location`]), the step cut there (taken again
+//! from the start of the step; if that does not converge, the steps' location and its converged
+//! step of that size serve), the topology switched (Eq. (7)) and positions,
+//! velocities, accelerations and multipliers made consistent again ([`consistent`]). The
+//! integrator knows only [`MbsProblem`].
 
 mod consistent;
 mod newton;
@@ -86,6 +89,82 @@ fn sgn(x: f64, fallback: i8) -> i8 {
         -1
     } else {
         fallback
+    }
+}
+
+/// The bracket (a, b] of an event's crossing in a step, for the Illinois method (regula falsi that
+/// halves the value kept at an end that stays twice in a row): the function is on its old side at a
+/// (value fa) and has crossed at b (value fb); a and b are step sizes from the start of the step, s.
+struct Bracket {
+    a: f64,
+    fa: f64,
+    b: f64,
+    fb: f64,
+    /// Which end moved last: 1 b, -1 a, 0 none yet.
+    side: i8,
+}
+
+impl Bracket {
+    /// From its ends (a, fa) and (b, fb).
+    fn new(ends: [(f64, f64); 2]) -> Self {
+        let [(a, fa), (b, fb)] = ends;
+        Self {
+            a,
+            fa,
+            b,
+            fb,
+            side: 0,
+        }
+    }
+
+    fn width(&self) -> f64 {
+        self.b - self.a
+    }
+
+    fn midpoint(&self) -> f64 {
+        0.5 * (self.a + self.b)
+    }
+
+    /// The secant's zero, or the midpoint where that is not inside the bracket.
+    fn next(&self) -> f64 {
+        let (a, fa, b, fb) = (self.a, self.fa, self.b, self.fb);
+        let tau = if fb != fa {
+            b - fb * (b - a) / (fb - fa)
+        } else {
+            self.midpoint()
+        };
+        if tau > a && tau < b {
+            tau
+        } else {
+            self.midpoint()
+        }
+    }
+
+    /// The iterate tau with value ft, on the crossed side or not, with the Illinois halving.
+    fn update(&mut self, tau: f64, ft: f64, crossed: bool) {
+        self.narrow(tau, ft, crossed);
+        if crossed {
+            if self.side == 1 {
+                self.fa *= 0.5;
+            }
+            self.side = 1;
+        } else {
+            if self.side == -1 {
+                self.fb *= 0.5;
+            }
+            self.side = -1;
+        }
+    }
+
+    /// The iterate tau with value ft replaces the end on its side (no halving).
+    fn narrow(&mut self, tau: f64, ft: f64, crossed: bool) {
+        if crossed {
+            self.b = tau;
+            self.fb = ft;
+        } else {
+            self.a = tau;
+            self.fa = ft;
+        }
     }
 }
 
@@ -287,66 +366,87 @@ impl Integrator {
         Some(self.ws.g_new[i])
     }
 
-    /// Illinois root finding of event i on (0, h]: returns the step size that just crosses. The end of
-    /// the converged step of that size is left in `ws.cross` (which holds the step of size h on entry).
-    ///
-    /// Each iterate is a step of that size from the snapshot, not a point of the step's interpolant
-    /// (DESIGN section 6 names the interpolant): on the breaker's contact gaps the cubic Hermite
-    /// interpolant crosses 2e-10 to 1.6e-8 s away from the steps' crossing, and on a resting stop's
-    /// multiplier up to 7e-7 s in a 1.3 us step, against the event tolerance of 1e-10 s. Starting the
-    /// steps at the interpolant's crossing saved 1.6 % of the iterations of the flexible trip and
-    /// cost 0.8 % on the rigid one (docs/mbd-benchmarks.md, session 16).
-    fn locate<P: MbsProblem>(&mut self, p: &mut P, i: usize, h: f64, g0: f64, gh: f64) -> f64 {
+    /// Illinois root finding of event i on (a, b] with steps, its function `fa` at a and `fb` at b
+    /// (step sizes from the snapshot, s; not crossed at a, crossed at b): returns the step size that
+    /// just crosses. Each iterate is a step of that size from the snapshot; the end of the converged
+    /// step of the size returned is left in `ws.cross` (which holds the step of size b on entry).
+    /// The location of a function of the multipliers (a resting stop's lift-off), and of every
+    /// event without [`Settings::interpolant_location`]; the others are located on the step's
+    /// interpolant ([`Integrator::locate_on_interpolant`]), an impact's then refined with steps.
+    fn locate<P: MbsProblem>(&mut self, p: &mut P, i: usize, ends: [(f64, f64); 2]) -> f64 {
         let old = self.state.event_sign[i];
         let crossed = |g: f64| sgn(g, -old) != old;
-        let (mut a, mut fa, mut b, mut fb) = (0.0, g0, h, gh);
-        let mut side = 0i8;
+        let mut br = Bracket::new(ends);
         for _ in 0..100 {
-            if b - a <= self.settings.event_tol {
+            if br.width() <= self.settings.event_tol {
                 break;
             }
-            let mut tau = if fb != fa {
-                b - fb * (b - a) / (fb - fa)
-            } else {
-                0.5 * (a + b)
-            };
-            if !(tau > a && tau < b) {
-                tau = 0.5 * (a + b);
-            }
+            let tau = br.next();
             let Some(ft) = self.event_after(p, i, tau) else {
-                tau = 0.5 * (a + b);
+                // the step did not converge: bisect instead
+                let tau = br.midpoint();
                 match self.event_after(p, i, tau) {
-                    Some(ft) if crossed(ft) => {
-                        b = tau;
-                        fb = ft;
-                        self.ws.cross.take(&self.state, self.ws.residual);
-                    }
                     Some(ft) => {
-                        a = tau;
-                        fa = ft;
+                        if crossed(ft) {
+                            self.ws.cross.take(&self.state, self.ws.residual);
+                        }
+                        br.narrow(tau, ft, crossed(ft));
                     }
                     None => break,
                 }
                 continue;
             };
             if crossed(ft) {
-                b = tau;
-                fb = ft;
                 self.ws.cross.take(&self.state, self.ws.residual);
-                if side == 1 {
-                    fa *= 0.5;
-                }
-                side = 1;
-            } else {
-                a = tau;
-                fa = ft;
-                if side == -1 {
-                    fb *= 0.5;
-                }
-                side = -1;
             }
+            br.update(tau, ft, crossed(ft));
         }
-        b
+        br.b
+    }
+
+    /// Illinois root finding of event i on (0, h] on the interpolant of the step from `ws.base` to
+    /// `ws.step_end` (DESIGN section 6; `Snapshot::interpolate`: positions cubic Hermite,
+    /// velocities their derivative, multipliers linear): each iterate evaluates the event functions
+    /// at a point of the interpolant, no Newton solve. Returns the step size to the crossing found,
+    /// to `event_tol` on the interpolant. The interpolant's own error is that of the step's
+    /// positions, O(h^4): on the breaker's contact gaps its crossing lay 2e-10 to 1.6e-8 s from the
+    /// one steps find (docs/mbd-benchmarks.md, session 16).
+    fn locate_on_interpolant<P: MbsProblem>(
+        &mut self,
+        p: &P,
+        i: usize,
+        h: f64,
+        g0: f64,
+        gh: f64,
+    ) -> f64 {
+        let old = self.state.event_sign[i];
+        let crossed = |g: f64| sgn(g, -old) != old;
+        let mut br = Bracket::new([(0.0, g0), (h, gh)]);
+        for _ in 0..100 {
+            if br.width() <= self.settings.event_tol {
+                break;
+            }
+            let tau = br.next();
+            let Work {
+                base,
+                step_end,
+                interp,
+                g_interp,
+                ..
+            } = &mut self.ws;
+            interp.interpolate(base, step_end, h, tau);
+            p.events(
+                interp.t,
+                &interp.q,
+                &interp.v,
+                &interp.lambda,
+                &self.state.topology,
+                g_interp,
+            );
+            let ft = g_interp[i];
+            br.update(tau, ft, crossed(ft));
+        }
+        br.b
     }
 
     /// Advance with internal adaptive steps until `t_end` (s) is reached exactly or an event occurs.
@@ -501,31 +601,81 @@ impl Integrator {
         }
         // the converged step that triggered: where every location starts from
         self.ws.step_end.take(&self.state, self.ws.residual);
-        let mut best = (h, usize::MAX);
+        // (step size to the crossing, event, located on the interpolant)
+        let mut best = (h, usize::MAX, false);
         for i in 0..ne {
             if self.ws.triggered[i] {
-                self.ws.cross.clone_from(&self.ws.step_end);
-                let tau = self.locate(p, i, h, self.ws.g_base[i], self.ws.g_step[i]);
-                if tau < best.0 || best.1 == usize::MAX {
-                    best = (tau, i);
-                    std::mem::swap(&mut self.ws.cross, &mut self.ws.best);
+                let (g0, gh) = (self.ws.g_base[i], self.ws.g_step[i]);
+                if self.settings.interpolant_location
+                    && p.event_on_interpolant(i, &self.state.topology)
+                {
+                    let tau = self.locate_on_interpolant(p, i, h, g0, gh);
+                    if tau < best.0 || best.1 == usize::MAX {
+                        best = (tau, i, true);
+                    }
+                } else {
+                    self.ws.cross.clone_from(&self.ws.step_end);
+                    let tau = self.locate(p, i, [(0.0, g0), (h, gh)]);
+                    if tau < best.0 || best.1 == usize::MAX {
+                        best = (tau, i, false);
+                        std::mem::swap(&mut self.ws.cross, &mut self.ws.best);
+                    }
                 }
             }
         }
-        let (tau, i) = best;
-        let at_base = tau <= self.settings.event_tol;
+        let (mut tau, i, on_interpolant) = best;
+        let tol = self.settings.event_tol;
+        if on_interpolant && tau > tol && self.attempt(p, tau).is_err() {
+            // the step to the interpolant's crossing does not converge: locate with steps, which
+            // leaves a converged step of the size it finds
+            self.ws.cross.clone_from(&self.ws.step_end);
+            tau = self.locate(p, i, [(0.0, self.ws.g_base[i]), (h, self.ws.g_step[i])]);
+            std::mem::swap(&mut self.ws.cross, &mut self.ws.best);
+            if tau > tol && self.attempt(p, tau).is_err() {
+                self.ws.residual = self.ws.best.put(&mut self.state);
+                self.state.stats.event_step_fallbacks += 1;
+            }
+        } else if on_interpolant && tau > tol && p.is_inactive_gap(i, &self.state.topology) {
+            // a free stop, an impact to follow: the step to the interpolant's crossing ends off the
+            // steps' crossing by the interpolant's error, the body short of the stop or inside it,
+            // and the impact there moves the motion after it by as much (a rebound from inside
+            // may not even clear the stop within the next step). Where the end is off by more than
+            // the event tolerance (estimated on the secant), the crossing is located with steps,
+            // on the side of the end where it lies, to the steps' accuracy
+            self.eval_events(p);
+            let (g0, gt, gh) = (self.ws.g_base[i], self.ws.g_new[i], self.ws.g_step[i]);
+            let old = self.state.event_sign[i];
+            let past = sgn(gt, -old) != old;
+            let off = if past {
+                tau * gt / (gt - g0)
+            } else {
+                (h - tau) * gt / (gt - gh)
+            };
+            if off > tol {
+                let ends = if past {
+                    self.ws.cross.take(&self.state, self.ws.residual);
+                    [(0.0, g0), (tau, gt)]
+                } else {
+                    self.ws.cross.clone_from(&self.ws.step_end);
+                    [(tau, gt), (h, gh)]
+                };
+                tau = self.locate(p, i, ends);
+                self.ws.residual = self.ws.cross.put(&mut self.state);
+                self.state.stats.stop_refinements += 1;
+            }
+        } else if !on_interpolant && tau > tol && self.attempt(p, tau).is_err() {
+            // the step of this size converged during the location, but not again now (the
+            // reused Newton matrix and its rate estimate have moved on since): keep the end of
+            // that converged step (this used to end the run with "step size below h_min")
+            self.ws.residual = self.ws.best.put(&mut self.state);
+            self.state.stats.event_step_fallbacks += 1;
+        }
+        let at_base = tau <= tol;
         if at_base {
             // located at the start of the step (within the event tolerance): handle it there; a
             // step of a few ulps would only fail to converge
             self.restore_base();
         } else {
-            if self.attempt(p, tau).is_err() {
-                // the step of this size converged during the location, but not again now (the
-                // reused Newton matrix and its rate estimate have moved on since): keep the end of
-                // that converged step (this used to end the run with "step size below h_min")
-                self.ws.residual = self.ws.best.put(&mut self.state);
-                self.state.stats.event_step_fallbacks += 1;
-            }
             self.accept(tau);
         }
         self.state.stats.events += 1;

@@ -104,6 +104,21 @@ pub struct Settings {
     /// either way; the latch hopping on its flank after a trip is resolved no better either way
     /// at the breaker's tolerances (rms 0.49 against 0.36 deg from a tight run).
     pub smooth_events: bool,
+    /// Locate the events whose functions are gaps or face coordinates
+    /// ([`crate::mbd::MbsProblem::event_on_interpolant`]) on the step's interpolant, as DESIGN
+    /// section 6 has it, default true: positions cubic Hermite from both ends of the step,
+    /// velocities their derivative; the step is then taken once to the crossing found there.
+    /// false locates every event with steps (each iterate a step of that size from the start of
+    /// the step, about five per event). A resting stop's lift-off is located with steps either
+    /// way. An impact on a free stop is located on the interpolant first and, where the step to
+    /// that crossing ends farther than `event_tol` from the step's own crossing, again with steps
+    /// from there ([`crate::mbd::Stats::stop_refinements`]): the impact's place moves the motion
+    /// after it, and
+    /// the interpolant's crossing lay up to 6.2e-7 s off on a flexible frame rebounding on a stop.
+    /// Measured on the breaker (docs/mbd-benchmarks.md, Session 34): the flexible 1.2 Ii trip
+    /// 0.929 x session 33's instructions (2343 instead of 2530 Newton iterations), the same events
+    /// in the same order as located with steps.
+    pub interpolant_location: bool,
 }
 
 impl Default for Settings {
@@ -127,6 +142,7 @@ impl Default for Settings {
             scaled_angles: true,
             constraint_hessian: true,
             smooth_events: true,
+            interpolant_location: true,
         }
     }
 }
