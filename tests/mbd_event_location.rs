@@ -1,7 +1,8 @@
-//! Events located on the step's interpolant (`Settings::interpolant_location`, DESIGN section 6)
-//! against events located with steps (each iterate a step of that size): the same events, at
-//! instants that agree to the interpolant's error, the same motion at the accuracy of the
-//! tolerances, and fewer Newton iterations.
+//! Events located on the step's interpolant (`Settings::interpolant_location`, DESIGN section 6;
+//! impacts on stops refined with steps where the step to the interpolant's crossing ends off the
+//! crossing) against events located with steps (each iterate a step of that size): the same
+//! events, at instants that agree to the interpolant's error, the same motion at the accuracy of
+//! the tolerances, and fewer Newton iterations.
 
 mod common;
 

@@ -113,8 +113,8 @@ pub struct Settings {
     /// way. An impact on a free stop is located on the interpolant first and, where the step to
     /// that crossing ends farther than `event_tol` from the step's own crossing, again with steps
     /// from there ([`crate::mbd::Stats::stop_refinements`]): the impact's place moves the motion
-    /// after it, and
-    /// the interpolant's crossing lay up to 6.2e-7 s off on a flexible frame rebounding on a stop.
+    /// after it, and the interpolant's crossing lay up to 6.2e-7 s off on a flexible frame
+    /// rebounding on a stop.
     /// Measured on the breaker (docs/mbd-benchmarks.md, Session 34): the flexible 1.2 Ii trip
     /// 0.929 x session 33's instructions (2343 instead of 2530 Newton iterations), the same events
     /// in the same order as located with steps.

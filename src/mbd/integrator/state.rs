@@ -31,8 +31,9 @@ pub struct Stats {
     /// the converged step of the location was kept instead.
     #[serde(default)]
     pub event_step_fallbacks: u64,
-    /// Impacts on a free stop located on the interpolant whose step ended past the crossing by
-    /// more than `event_tol`, located again with steps ([`crate::mbd::Settings::interpolant_location`]).
+    /// Impacts on a free stop located on the interpolant whose step ended farther than `event_tol`
+    /// from the crossing (past it or short of it), located again with steps
+    /// ([`crate::mbd::Settings::interpolant_location`]).
     #[serde(default)]
     pub stop_refinements: u64,
     /// Inactive stops found below zero although their gap never crossed it from the free side (let
