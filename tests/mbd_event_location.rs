@@ -54,7 +54,8 @@ fn worst(a: &[f64], b: &[f64]) -> f64 {
 /// Compares the two locations on one model at the file's tolerances: the same sequence of event
 /// functions, instants within `dt` (s) of each other; and the positions at `t_end` against a run
 /// at a thousandth of the tolerances (events located with steps): on the interpolant no farther
-/// from it than 1.1 times the steps' distance, or `dq` (m or rad) where both are below that.
+/// from it than 1.1 times the steps' distance, or than `dq` (m or rad), a floor for runs that are
+/// both at the round-off or tolerance level.
 /// Returns the Newton iterations (interpolant, steps).
 fn compare(name: &str, t_end: f64, outputs: usize, dt: f64, dq: f64) -> (u64, u64) {
     let on = run(name, t_end, outputs, true, 1.0);
