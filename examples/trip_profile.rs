@@ -10,7 +10,7 @@
 //! ```text
 //! cargo build --release --example trip_profile
 //! target/release/examples/trip_profile [flexible|rigid] [--phases] [--model-dir DIR] [--modes N] \
-//!     [--repeat N]
+//!     [--rho-inf R] [--repeat N]
 //! valgrind --tool=callgrind --collect-atstart=no --toggle-collect='*measured_do_steps*' \
 //!     target/release/examples/trip_profile flexible
 //! ```
@@ -18,7 +18,7 @@
 //! `--phases` adds a table per 0.1 ms of the opening (wall time, steps, rejected steps, Newton
 //! iterations); `--model-dir DIR` loads `DIR/mccb.toml` instead of the packaged model file, so that a
 //! setting can be varied without rebuilding; `--modes N` sets the FMI parameter `flex.modes`
-//! (default 4); `--repeat N` runs the 800 doSteps N times more, each on a clone of the simulation
+//! (default 4); `--rho-inf R` sets `solver.rho_inf` (default 0.8); `--repeat N` runs the 800 doSteps N times more, each on a clone of the simulation
 //! taken at the release, and prints the median and the minimum of the N totals: a wall time of the
 //! opening alone, without the setup, and a run long enough for `perf record`. The instruction count
 //! is that of the callgrind run's `measured_do_steps` (deterministic, unlike the wall times).
@@ -73,6 +73,7 @@ fn run() -> Result<(), String> {
     let mut phases = false;
     let mut model_dir: Option<PathBuf> = None;
     let mut modes: Option<f64> = None;
+    let mut rho_inf: Option<f64> = None;
     let mut repeat = 0usize;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
@@ -90,6 +91,13 @@ fn run() -> Result<(), String> {
                         .map_err(|_| format!("--modes {n:?}: not a number"))?,
                 );
             }
+            "--rho-inf" => {
+                let r = args.next().ok_or("--rho-inf needs a value")?;
+                rho_inf = Some(
+                    r.parse()
+                        .map_err(|_| format!("--rho-inf {r:?}: not a number"))?,
+                );
+            }
             "--repeat" => {
                 let n = args.next().ok_or("--repeat needs a count")?;
                 repeat = n
@@ -99,7 +107,7 @@ fn run() -> Result<(), String> {
             other => {
                 return Err(format!(
                     "unknown argument {other:?}; usage: trip_profile [flexible|rigid] [--phases] \
-                     [--model-dir DIR] [--modes N] [--repeat N]"
+                     [--model-dir DIR] [--modes N] [--rho-inf R] [--repeat N]"
                 ));
             }
         }
@@ -113,6 +121,11 @@ fn run() -> Result<(), String> {
         .map_err(|e| e.to_string())?;
     if let Some(n) = modes {
         s.set_value(1101, ValueType::Integer, n)
+            .map_err(|e| e.to_string())?;
+    }
+    if let Some(r) = rho_inf {
+        // the parameter's own range check applies ([0, 1])
+        s.set_value(1103, ValueType::Real, r)
             .map_err(|e| e.to_string())?;
     }
     s.exit_initialization().map_err(|e| e.to_string())?;
