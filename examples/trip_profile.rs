@@ -18,10 +18,11 @@
 //! `--phases` adds a table per 0.1 ms of the opening (wall time, steps, rejected steps, Newton
 //! iterations); `--model-dir DIR` loads `DIR/mccb.toml` instead of the packaged model file, so that a
 //! setting can be varied without rebuilding; `--modes N` sets the FMI parameter `flex.modes`
-//! (default 4); `--rho-inf R` sets `solver.rho_inf` (default 0.8); `--repeat N` runs the 800 doSteps N times more, each on a clone of the simulation
-//! taken at the release, and prints the median and the minimum of the N totals: a wall time of the
-//! opening alone, without the setup, and a run long enough for `perf record`. The instruction count
-//! is that of the callgrind run's `measured_do_steps` (deterministic, unlike the wall times).
+//! (default 4) and `--rho-inf R` the parameter `solver.rho_inf` (default 0.8); `--repeat N` runs the
+//! 800 doSteps N times more, each on a clone of the simulation taken at the release, and prints the
+//! median and the minimum of the N totals: a wall time of the opening alone, without the setup, and
+//! a run long enough for `perf record`. The instruction count is that of the callgrind run's
+//! `measured_do_steps` (deterministic, unlike the wall times).
 
 use flextrip::breaker::mechanism::Mode;
 use flextrip::breaker::variables::ValueType;

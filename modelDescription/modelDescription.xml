@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FlexTrip" guid="{54015d0b-ebd4-96c0-e362-9f7befa3d7bf}" description="Trip mechanism of a 160 A moulded-case circuit breaker pole: electro-thermal-magnetic release physics, current in, forces, temperatures, voltage and trip state out" version="0.1.0" generationTool="flextrip 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FlexTrip" guid="{6d23586a-b35f-7173-2e6f-e30b6c9ccdac}" description="Trip mechanism of a 160 A moulded-case circuit breaker pole: electro-thermal-magnetic release physics, current in, forces, temperatures, voltage and trip state out" version="0.1.0" generationTool="flextrip 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FlexTrip" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="A">
@@ -344,7 +344,7 @@
     <ScalarVariable name="solver.rtol" valueReference="1102" description="Relative tolerance of the mechanism integrator's error control" causality="parameter" variability="fixed">
       <Real min="0.0000000001" max="0.01" start="0.000001"/>
     </ScalarVariable>
-    <ScalarVariable name="solver.rho_inf" valueReference="1103" description="Spectral radius at infinity of the generalized-alpha integrator (1: no numerical damping)" causality="parameter" variability="fixed">
+    <ScalarVariable name="solver.rho_inf" valueReference="1103" description="Spectral radius at infinity of the generalized-alpha integrator (1: no numerical damping; 0.6 damps the vibrations a step does not resolve faster, for about 0.9 x the work of the default 0.8: README, Known limits)" causality="parameter" variability="fixed">
       <Real min="0" max="1" start="0.8"/>
     </ScalarVariable>
     <ScalarVariable name="arc.electrode_voltage" valueReference="1110" description="Sum of anode and cathode falls at the contact roots (DESIGN 5.6: 20 V)" causality="parameter" variability="fixed">
