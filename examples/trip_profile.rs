@@ -160,12 +160,13 @@ fn run() -> Result<(), String> {
     );
     println!(
         "  steps {}, rejected {}, Newton iterations {}, Newton matrix builds {} ({} refactorized \
-         in the kept order), events {} ({} smooth)",
+         in the kept order, {} rescaled for a new step size), events {} ({} smooth)",
         end.steps - base.steps,
         end.rejected_steps - base.rejected_steps,
         end.newton_iterations - base.newton_iterations,
         end.jacobian_evaluations - base.jacobian_evaluations,
         end.refactorizations - base.refactorizations,
+        end.rescaled_builds - base.rescaled_builds,
         end.events - base.events,
         end.smooth_events - base.smooth_events
     );

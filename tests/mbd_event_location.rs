@@ -6,49 +6,14 @@
 
 mod common;
 
-use flextrip::mbd::{Integrator, Stop};
-
-/// The handled events (instant, function) and the state at `t_end`, with the statistics.
-struct Run {
-    events: Vec<(f64, usize)>,
-    q: Vec<f64>,
-    v: Vec<f64>,
-    stats: flextrip::mbd::Stats,
-}
+use common::{Run, run_model, worst};
 
 /// The model `name` integrated to `t_end` (s) in `outputs` communication intervals, with the events
 /// located on the interpolant or with steps, at `scale` times the file's tolerances.
 fn run(name: &str, t_end: f64, outputs: usize, interpolant: bool, scale: f64) -> Run {
-    let model = common::model(name);
-    let mut sys = model.build().unwrap();
-    let mut set = model.settings.clone();
-    set.interpolant_location = interpolant;
-    set.rtol *= scale;
-    set.atol_q *= scale;
-    set.atol_v *= scale;
-    let mut integ = Integrator::new(&mut sys, set).unwrap();
-    let mut events = Vec::new();
-    for k in 1..=outputs {
-        let t_out = k as f64 * t_end / outputs as f64;
-        while let Stop::Event { t, index } = integ.advance_to(&mut sys, t_out).unwrap() {
-            events.push((t, index));
-        }
-    }
-    let st = integ.state();
-    Run {
-        events,
-        q: st.q.clone(),
-        v: st.v.clone(),
-        stats: st.stats.clone(),
-    }
-}
-
-/// The largest difference of two vectors.
-fn worst(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).abs())
-        .fold(0.0, f64::max)
+    run_model(name, t_end, outputs, scale, |set| {
+        set.interpolant_location = interpolant;
+    })
 }
 
 /// Compares the two locations on one model at the file's tolerances: the same sequence of event

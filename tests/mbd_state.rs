@@ -7,9 +7,23 @@ mod common;
 use flextrip::mbd::{Integrator, State, Stop};
 
 fn continue_to(model_name: &str, state: Option<State>, t0: f64, t1: f64) -> (State, State) {
+    continue_with(model_name, false, state, t0, t1)
+}
+
+/// `continue_to` with or without the Newton matrix rebuilt from its kept parts
+/// (`Settings::jacobian_rescale`).
+fn continue_with(
+    model_name: &str,
+    rescale: bool,
+    state: Option<State>,
+    t0: f64,
+    t1: f64,
+) -> (State, State) {
     let model = common::model(model_name);
     let mut sys = model.build().unwrap();
-    let mut integ = Integrator::new(&mut sys, model.settings.clone()).unwrap();
+    let mut settings = model.settings.clone();
+    settings.jacobian_rescale = rescale;
+    let mut integ = Integrator::new(&mut sys, settings).unwrap();
     if let Some(s) = state {
         integ.set_state(s).unwrap();
     } else {
@@ -107,4 +121,53 @@ fn a_state_with_malformed_factors_is_refused() {
     }
     // and the saved state itself is accepted
     integ.set_state(saved).unwrap();
+}
+
+#[test]
+fn the_kept_parts_of_the_newton_matrix_survive_a_state_round_trip() {
+    // with `jacobian_rescale` the state carries the mass, damping and stiffness of the last
+    // evaluated build (serialized as their nonzeros): restored from JSON, the run rescales from the
+    // same parts and continues bit-identically
+    let (t0, t1) = (0.02, 0.05);
+    let (saved, reference) = continue_with("flexible_slider_crank", true, None, t0, t1);
+    assert!(!saved.newton.parts.is_empty(), "no parts kept");
+    assert!(
+        reference.stats.rescaled_builds > saved.stats.rescaled_builds,
+        "no rescaled build after the save"
+    );
+    let json = serde_json::to_string(&saved).unwrap();
+    let restored: State = serde_json::from_str(&json).unwrap();
+    assert_eq!(restored, saved, "JSON round trip");
+    let (_, again) = continue_with("flexible_slider_crank", true, Some(restored), t0, t1);
+    assert_eq!(again, reference, "continuation differs");
+    let n = saved.q.len();
+    let kept = saved
+        .newton
+        .parts
+        .mass
+        .iter()
+        .filter(|x| **x != 0.0)
+        .count();
+    println!(
+        "flexible slider-crank: {} bytes of JSON, {kept} of {} mass entries nonzero, {} builds \
+         rescaled after the save",
+        json.len(),
+        n * n,
+        reference.stats.rescaled_builds - saved.stats.rescaled_builds
+    );
+    // parts that do not fit the system are refused, and so are malformed serialized parts
+    let model = common::model("flexible_slider_crank");
+    let mut sys = model.build().unwrap();
+    let mut integ = Integrator::new(&mut sys, model.settings.clone()).unwrap();
+    let mut bad = saved.clone();
+    bad.newton.parts.stiffness.pop();
+    let err = integ.set_state(bad).unwrap_err().to_string();
+    assert!(err.contains("kept parts"), "{err}");
+    let mut value: serde_json::Value = serde_json::to_value(&saved).unwrap();
+    let idx = &mut value["newton"]["parts"]["idx"][0];
+    *idx = serde_json::json!(n * n);
+    let err = serde_json::from_value::<State>(value)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("outside"), "{err}");
 }

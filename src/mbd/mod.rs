@@ -61,7 +61,8 @@ pub use equilibrium::{EquilibriumReport, static_equilibrium};
 pub use error::{MbdError, SoftestMode};
 pub use force::{CloneCallback, ForceCallback, ForceElement};
 pub use integrator::{
-    Coefficients, Integrator, JacobianStrategy, NewtonMatrix, Settings, State, Stats, Stop,
+    Coefficients, Integrator, JacobianStrategy, MatrixParts, NewtonMatrix, Settings, State, Stats,
+    Stop,
 };
 pub use joint::{Constraint, ConstraintKind};
 pub use lu::Lu;

@@ -53,3 +53,54 @@ pub fn model(name: &str) -> ModelFile {
     let path = format!("{}/tests/models/{name}.toml", env!("CARGO_MANIFEST_DIR"));
     ModelFile::load(&path).unwrap_or_else(|e| panic!("{e}"))
 }
+
+/// A run of a model file: the handled events (instant, function) and the state at its end, with
+/// the statistics.
+pub struct Run {
+    pub events: Vec<(f64, usize)>,
+    pub q: Vec<f64>,
+    pub v: Vec<f64>,
+    pub stats: flextrip::mbd::Stats,
+}
+
+/// The model `name` integrated to `t_end` (s) in `outputs` communication intervals, at `scale`
+/// times the file's tolerances, with its settings changed by `adjust`.
+pub fn run_model(
+    name: &str,
+    t_end: f64,
+    outputs: usize,
+    scale: f64,
+    adjust: impl FnOnce(&mut flextrip::mbd::Settings),
+) -> Run {
+    use flextrip::mbd::{Integrator, Stop};
+    let model = model(name);
+    let mut sys = model.build().unwrap();
+    let mut set = model.settings.clone();
+    adjust(&mut set);
+    set.rtol *= scale;
+    set.atol_q *= scale;
+    set.atol_v *= scale;
+    let mut integ = Integrator::new(&mut sys, set).unwrap();
+    let mut events = Vec::new();
+    for k in 1..=outputs {
+        let t_out = k as f64 * t_end / outputs as f64;
+        while let Stop::Event { t, index } = integ.advance_to(&mut sys, t_out).unwrap() {
+            events.push((t, index));
+        }
+    }
+    let st = integ.state();
+    Run {
+        events,
+        q: st.q.clone(),
+        v: st.v.clone(),
+        stats: st.stats.clone(),
+    }
+}
+
+/// The largest difference of two vectors.
+pub fn worst(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}

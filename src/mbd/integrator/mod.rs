@@ -16,7 +16,7 @@ mod state;
 mod work;
 
 pub use settings::{Coefficients, JacobianStrategy, Settings};
-pub use state::{NewtonMatrix, State, Stats};
+pub use state::{MatrixParts, NewtonMatrix, State, Stats};
 
 use crate::mbd::error::MbdError;
 use crate::mbd::lu::Lu;
@@ -200,6 +200,7 @@ impl Integrator {
                 h: settings.h_init,
                 eta: 1.0,
                 eta_h: 0.0,
+                parts: MatrixParts::default(),
             },
         };
         let mut me = Self {
@@ -270,6 +271,11 @@ impl Integrator {
         if !s.newton.lu.is_well_formed() || (s.newton.valid && !s.newton.lu.is_factored()) {
             return Err(MbdError::StateMismatch {
                 reason: "the Newton matrix's factors are malformed".into(),
+            });
+        }
+        if !s.newton.parts.fits(self.ws.n) {
+            return Err(MbdError::StateMismatch {
+                reason: "the Newton matrix's kept parts do not fit the problem".into(),
             });
         }
         self.state = s;

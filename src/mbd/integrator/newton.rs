@@ -25,7 +25,7 @@
 //! (`ConstraintEval::values_only`).
 
 use super::settings::{Coefficients, JacobianStrategy, Settings};
-use super::state::State;
+use super::state::{MatrixParts, State};
 use super::work::Work;
 use crate::mbd::problem::MbsProblem;
 
@@ -107,8 +107,20 @@ pub(crate) fn try_step<P: MbsProblem>(
         };
     }
     st.t = t1;
+    // a matrix built for another step size is built again. For a longer step (the step-size
+    // controller's growth) it is assembled from the parts of its last build from evaluated
+    // Jacobians, at this step size's coefficients (its first build in this attempt). A shorter step
+    // follows a rejected one or lands on the end time: the Jacobians evaluated at the present
+    // iterate pay there. Measured on the flexible 1.2 Ii trip (examples/trip_profile.rs, session
+    // 36): rescaling for shorter steps too took 2786 to 2917 Newton iterations and 474 to 521
+    // builds instead of 2343 and 367; for longer ones only 2335 and 367, 87 of them rescaled
+    let mut rescale = false;
     if st.newton.valid && (h / st.newton.h).max(st.newton.h / h) > set.jacobian_h_ratio {
         st.newton.valid = false;
+        rescale = set.jacobian_rescale
+            && h > st.newton.h
+            && set.jacobian == JacobianStrategy::Reuse
+            && !st.newton.parts.is_empty();
     }
     let mut fresh = false;
     let mut prev = f64::INFINITY;
@@ -152,7 +164,7 @@ pub(crate) fn try_step<P: MbsProblem>(
             }
         }
         // the multipliers' Hessian only where the settings keep its term in the matrix
-        let lam = if need && set.constraint_hessian {
+        let lam = if need && !rescale && set.constraint_hessian {
             Some(&st.lambda[..])
         } else {
             None
@@ -190,7 +202,13 @@ pub(crate) fn try_step<P: MbsProblem>(
         for r in 0..nc {
             ws.rhs[n + r] = if ws.ce.active[r] { -ws.ce.phi[r] } else { 0.0 };
         }
-        if need {
+        if need && rescale {
+            // the parts of the last evaluated build at this step size's coefficients; not fresh:
+            // the Jacobians are those of an earlier iterate, as a reused matrix's are
+            rescale = false;
+            assemble_from_parts(&st.newton.parts, ws, gp / bp, 1.0 / bp);
+            st.stats.rescaled_builds += 1;
+        } else if need {
             p.mass(&st.q, &mut ws.mass);
             p.force_jacobians(t1, &st.q, &st.v, &st.topology, &mut ws.k, &mut ws.c);
             let (cs, ks) = (gp / bp, 1.0 / bp);
@@ -216,31 +234,13 @@ pub(crate) fn try_step<P: MbsProblem>(
                     }
                 }
             }
-            // Psi_q^T, read row by row of Psi_q (a column of it, read across the rows, is a
-            // strided gather)
-            for (r, jr) in ce.jac.chunks_exact(n).take(nc).enumerate() {
-                let rows = ws.mat.chunks_exact_mut(nt).take(n);
-                if ce.active[r] {
-                    for (row, &j) in rows.zip(jr) {
-                        row[n + r] = j;
-                    }
-                } else {
-                    for row in rows {
-                        row[n + r] = 0.0;
-                    }
-                }
+            assemble_constraint_rows(ws);
+            if set.jacobian_rescale {
+                keep_parts(&mut st.newton.parts, ws, set.constraint_hessian);
             }
-            for (r, row) in ws.mat.chunks_exact_mut(nt).skip(n).enumerate() {
-                let (j, d) = row.split_at_mut(n);
-                if ce.active[r] {
-                    j.copy_from_slice(&ce.jac[r * n..(r + 1) * n]);
-                    d.fill(0.0);
-                } else {
-                    j.fill(0.0);
-                    d.fill(0.0);
-                    d[r] = 1.0;
-                }
-            }
+            fresh = true;
+        }
+        if need {
             let kept = st
                 .newton
                 .lu
@@ -250,7 +250,6 @@ pub(crate) fn try_step<P: MbsProblem>(
             st.newton.valid = true;
             st.newton.h = h;
             st.stats.jacobian_evaluations += 1;
-            fresh = true;
         }
         st.newton.lu.solve(&mut ws.rhs, &mut ws.tmp);
         st.stats.newton_iterations += 1;
@@ -301,6 +300,79 @@ pub(crate) fn try_step<P: MbsProblem>(
         prev = dq_norm;
     }
     Err(StepFail::NoConvergence { stale: !fresh })
+}
+
+/// The Psi_q^T columns and the Psi_q rows of the Newton matrix `ws.mat` from the constraint
+/// evaluation `ws.ce` (an inactive row's: zero, with a unit diagonal that keeps its multiplier's
+/// correction zero).
+fn assemble_constraint_rows(ws: &mut Work) {
+    let (n, nc, nt) = (ws.n, ws.nc, ws.nt);
+    let ce = &ws.ce;
+    // Psi_q^T, read row by row of Psi_q (a column of it, read across the rows, is a strided
+    // gather)
+    for (r, jr) in ce.jac.chunks_exact(n).take(nc).enumerate() {
+        let rows = ws.mat.chunks_exact_mut(nt).take(n);
+        if ce.active[r] {
+            for (row, &j) in rows.zip(jr) {
+                row[n + r] = j;
+            }
+        } else {
+            for row in rows {
+                row[n + r] = 0.0;
+            }
+        }
+    }
+    for (r, row) in ws.mat.chunks_exact_mut(nt).skip(n).enumerate() {
+        let (j, d) = row.split_at_mut(n);
+        if ce.active[r] {
+            j.copy_from_slice(&ce.jac[r * n..(r + 1) * n]);
+            d.fill(0.0);
+        } else {
+            j.fill(0.0);
+            d.fill(0.0);
+            d[r] = 1.0;
+        }
+    }
+}
+
+/// Keeps the evaluated mass, damping and stiffness of `ws` (the stiffness with the multipliers'
+/// term if `hessian`) as the parts of the matrix just built: the buffers are exchanged, and the
+/// workspace gets the parts of the build before (the next evaluation overwrites them whole,
+/// `MbsProblem::mass` and `MbsProblem::force_jacobians`).
+fn keep_parts(parts: &mut MatrixParts, ws: &mut Work, hessian: bool) {
+    let nn = ws.n * ws.n;
+    if parts.mass.len() != nn {
+        *parts = MatrixParts {
+            mass: vec![0.0; nn],
+            damping: vec![0.0; nn],
+            stiffness: vec![0.0; nn],
+        };
+    }
+    if hessian {
+        for (k, hl) in ws.k.iter_mut().zip(&ws.ce.hess_lambda) {
+            *k += hl;
+        }
+    }
+    std::mem::swap(&mut parts.mass, &mut ws.mass);
+    std::mem::swap(&mut parts.damping, &mut ws.c);
+    std::mem::swap(&mut parts.stiffness, &mut ws.k);
+}
+
+/// The Newton matrix `ws.mat` from kept parts at the coefficients `cs` = gamma'/beta' and `ks` =
+/// 1/beta' of a step size, with the constraint rows of the present evaluation `ws.ce`.
+fn assemble_from_parts(parts: &MatrixParts, ws: &mut Work, cs: f64, ks: f64) {
+    let (n, nt) = (ws.n, ws.nt);
+    for (i, row) in ws.mat.chunks_exact_mut(nt).take(n).enumerate() {
+        let span = i * n..(i + 1) * n;
+        let terms = parts.mass[span.clone()]
+            .iter()
+            .zip(&parts.damping[span.clone()])
+            .zip(&parts.stiffness[span]);
+        for (x, ((m, c), k)) in row[..n].iter_mut().zip(terms) {
+            *x = m + cs * c + ks * k;
+        }
+    }
+    assemble_constraint_rows(ws);
 }
 
 /// Error weight of coordinate `i` at magnitude `qa` (m or rad): atol_q + rtol qa, or for a body's

@@ -57,6 +57,20 @@ pub struct Settings {
     /// the flexible slider-crank 0.92 x; slider-crank 0.98 x; Andrews 1.00 x (worst error 5.9e-8
     /// instead of 3.4e-7); the quasi-static latch creep 139 instead of 187 builds.
     pub jacobian_h_ratio: f64,
+    /// Where the step size grew past `jacobian_h_ratio` from the one the reused matrix was built
+    /// for, assemble the matrix for the new step size from the mass, damping and stiffness parts
+    /// of its last build from evaluated Jacobians ([`crate::mbd::MatrixParts`]) and factor it,
+    /// instead of evaluating the Jacobians again at the present iterate, default false. The matrix
+    /// is then exact in the step size and as old in the positions as the reused one was; a slow
+    /// contraction rebuilds it from evaluated Jacobians, as a reused matrix's does. RADAU5 keeps
+    /// its Jacobian across step-size changes alike and only decomposes again (Hairer & Wanner,
+    /// Solving ODEs II, IV.8). A step that shrank (after a rejected step, or to land on the end
+    /// time) gets a matrix from evaluated Jacobians either way: rescaling there too cost more
+    /// iterations than it saved. Measured (docs/mbd-benchmarks.md, Session 36): the breaker's
+    /// flexible 1.2 Ii trip 0.956 x the instructions, rigid 0.991 x (its model file sets it); the
+    /// engine's benchmark models take 1.00 to 1.10 x the Newton iterations with it
+    /// (tests/mbd_jacobian_rescale.rs), which is why it is not the default.
+    pub jacobian_rescale: bool,
     /// Use the local error estimate to adapt the step (false: constant step `h_init`, cut by 4 when
     /// Newton fails and doubled back to `h_init` after each accepted step), default true.
     pub error_control: bool,
@@ -137,6 +151,7 @@ impl Default for Settings {
             event_tol: 1e-10,
             jacobian: JacobianStrategy::Reuse,
             jacobian_h_ratio: 1.15,
+            jacobian_rescale: false,
             error_control: true,
             project_velocities: false,
             scaled_angles: true,

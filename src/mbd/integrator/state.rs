@@ -21,6 +21,11 @@ pub struct Stats {
     /// ([`crate::mbd::Lu::refactor`]); the others were factored anew with partial pivoting.
     #[serde(default)]
     pub refactorizations: u64,
+    /// Of these, the matrices assembled for a new step size from the parts of the last one built
+    /// from evaluated Jacobians, without evaluating them again
+    /// ([`crate::mbd::Settings::jacobian_rescale`]).
+    #[serde(default)]
+    pub rescaled_builds: u64,
     /// Located and handled events.
     pub events: u64,
     /// Of these, the smooth ones ([`crate::mbd::EventResponse::smooth`]) after which the
@@ -60,7 +65,137 @@ pub struct NewtonMatrix {
     /// Step size at which `eta` was measured, s (0: none).
     #[serde(default)]
     pub eta_h: f64,
+    /// The parts of the last matrix built from evaluated Jacobians, kept for a rebuild at another
+    /// step size ([`crate::mbd::Settings::jacobian_rescale`]); empty before the first such build
+    /// (and in a state saved before they existed).
+    #[serde(default)]
+    pub parts: MatrixParts,
 }
+
+/// The step-size independent parts of a Newton matrix's n x n block, M + (gamma'/beta') C +
+/// (K + (Psi_q^T lambda)_q)/beta' (newton.rs), as they were evaluated for its last build from
+/// Jacobians: row-major n x n arrays, or empty before the first such build. They are the
+/// evaluation's own buffers, exchanged with the integrator's workspace at each build (no copy).
+/// Serialized as their nonzeros (`SparseParts`): the breaker's 54 x 54 block holds a few hundred.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(into = "SparseParts", try_from = "SparseParts")]
+pub struct MatrixParts {
+    /// Mass matrix M, kg (or kg m, kg m^2).
+    pub mass: Vec<f64>,
+    /// Damping Jacobian C = -dQ/dv, N s/m (or the units of its coordinates).
+    pub damping: Vec<f64>,
+    /// Stiffness K = -dQ/dq, with the multipliers' term where the matrix keeps it, N/m (or the
+    /// units of its coordinates).
+    pub stiffness: Vec<f64>,
+}
+
+impl MatrixParts {
+    /// Whether the parts fit an n x n block (empty, or three n x n arrays): a state read from
+    /// outside is checked with this before it is used.
+    #[must_use]
+    pub fn fits(&self, n: usize) -> bool {
+        let m = self.mass.len();
+        (m == 0 || m == n * n) && self.damping.len() == m && self.stiffness.len() == m
+    }
+
+    /// Whether the parts hold a build.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.mass.is_empty()
+    }
+}
+
+/// The serialized form of [`MatrixParts`]: the length of its arrays and the entries where any of
+/// the three is not +0.0 (bit for bit: a -0.0 is kept, so that the parts read back are the ones
+/// written).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct SparseParts {
+    /// Length of each dense array (n x n, or 0).
+    len: usize,
+    /// Positions of the entries kept, ascending.
+    idx: Vec<u32>,
+    /// M, C and K at those positions, one triple per position.
+    values: Vec<[f64; 3]>,
+}
+
+impl From<MatrixParts> for SparseParts {
+    fn from(p: MatrixParts) -> Self {
+        // parts with a NaN or an infinity (JSON has neither) are written as none: the build that
+        // evaluated them could not factor them (a non-finite pivot) and left the matrix invalid,
+        // so the next build evaluates the Jacobians again either way
+        if !p
+            .mass
+            .iter()
+            .chain(&p.damping)
+            .chain(&p.stiffness)
+            .all(|x| x.is_finite())
+        {
+            return Self {
+                len: 0,
+                idx: Vec::new(),
+                values: Vec::new(),
+            };
+        }
+        let mut idx = Vec::new();
+        let mut values = Vec::new();
+        for (i, ((&m, &c), &k)) in p.mass.iter().zip(&p.damping).zip(&p.stiffness).enumerate() {
+            if m.to_bits() | c.to_bits() | k.to_bits() != 0 {
+                // a Newton matrix's block has far fewer than 2^32 entries
+                idx.push(u32::try_from(i).unwrap_or(u32::MAX));
+                values.push([m, c, k]);
+            }
+        }
+        Self {
+            len: p.mass.len(),
+            idx,
+            values,
+        }
+    }
+}
+
+impl TryFrom<SparseParts> for MatrixParts {
+    type Error = String;
+
+    fn try_from(s: SparseParts) -> Result<Self, String> {
+        if s.idx.len() != s.values.len() {
+            return Err(format!(
+                "Newton matrix parts: {} positions for {} values",
+                s.idx.len(),
+                s.values.len()
+            ));
+        }
+        if s.len > MAX_PARTS_LEN {
+            return Err(format!(
+                "Newton matrix parts: {} entries, more than the {MAX_PARTS_LEN} allowed (a \
+                 1000-coordinate system)",
+                s.len
+            ));
+        }
+        let mut p = MatrixParts {
+            mass: vec![0.0; s.len],
+            damping: vec![0.0; s.len],
+            stiffness: vec![0.0; s.len],
+        };
+        for (&i, &[m, c, k]) in s.idx.iter().zip(&s.values) {
+            let i = i as usize;
+            if i >= s.len {
+                return Err(format!(
+                    "Newton matrix parts: position {i} outside the {} entries",
+                    s.len
+                ));
+            }
+            p.mass[i] = m;
+            p.damping[i] = c;
+            p.stiffness[i] = k;
+        }
+        Ok(p)
+    }
+}
+
+/// Largest length of the dense arrays a serialized [`MatrixParts`] may ask for (a state read from
+/// outside must not make the reader allocate without bound): a 1000-coordinate system, 24 MB for
+/// the three arrays (the breaker has 54 coordinates).
+const MAX_PARTS_LEN: usize = 1000 * 1000;
 
 fn one() -> f64 {
     1.0
