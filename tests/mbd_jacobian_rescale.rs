@@ -50,13 +50,15 @@ fn compare(name: &str, t_end: f64, outputs: usize, dt: f64, dq: f64) -> u64 {
     on.stats.rescaled_builds
 }
 
-/// Smooth stiff motion: Andrews' squeezer (index-3, rtol 1e-9 in its file) and the flexible
-/// slider-crank, whose step sizes grow and shrink with the crank angle.
+/// Smooth stiff motion: Andrews' squeezer (index-3, rtol 1e-9 in its file), the flexible
+/// slider-crank, whose step sizes grow and shrink with the crank angle, and the 47-coordinate
+/// mechanism of the benchmarks (both together with Andrews' in one system).
 #[test]
 fn smooth_mechanisms_move_alike_with_rescaled_builds() {
     for (name, t_end, outputs, dq) in [
         ("andrews", 0.03, 30, 1e-9),
         ("flexible_slider_crank", 0.1, 100, 1e-7),
+        ("bench_mechanism", 0.01, 100, 1e-6),
     ] {
         let rescaled = compare(name, t_end, outputs, 0.0, dq);
         assert!(rescaled > 0, "{name}: no rescaled build");
@@ -64,12 +66,12 @@ fn smooth_mechanisms_move_alike_with_rescaled_builds() {
 }
 
 /// Events: a flexible frame rebounding on a stop (26 events, steps that grow back after each
-/// restart) and the 47-coordinate mechanism of the benchmarks.
+/// restart) and a block sliding off a latch face's rounded end.
 #[test]
 fn mechanisms_with_events_meet_them_alike_with_rescaled_builds() {
     for (name, t_end, outputs, dt, dq) in [
         ("flexible_stop", 0.3, 300, 1e-8, 1e-6),
-        ("bench_mechanism", 0.01, 100, 1e-8, 1e-6),
+        ("latch_edge", 0.2, 300, 1e-8, 1e-6),
     ] {
         let rescaled = compare(name, t_end, outputs, dt, dq);
         assert!(rescaled > 0, "{name}: no rescaled build");
