@@ -144,7 +144,7 @@ fn the_kept_parts_of_the_newton_matrix_survive_a_state_round_trip() {
     let kept = saved
         .newton
         .parts
-        .mass
+        .mass()
         .iter()
         .filter(|x| **x != 0.0)
         .count();
@@ -160,7 +160,12 @@ fn the_kept_parts_of_the_newton_matrix_survive_a_state_round_trip() {
     let mut sys = model.build().unwrap();
     let mut integ = Integrator::new(&mut sys, model.settings.clone()).unwrap();
     let mut bad = saved.clone();
-    bad.newton.parts.stiffness.pop();
+    let p = &saved.newton.parts;
+    bad.newton.parts = flextrip::mbd::MatrixParts::new(
+        p.mass().to_vec(),
+        p.damping().to_vec(),
+        p.stiffness()[1..].to_vec(),
+    );
     let err = integ.set_state(bad).unwrap_err().to_string();
     assert!(err.contains("kept parts"), "{err}");
     let mut value: serde_json::Value = serde_json::to_value(&saved).unwrap();

@@ -338,24 +338,30 @@ fn assemble_constraint_rows(ws: &mut Work) {
 /// Keeps the evaluated mass, damping and stiffness of `ws` (the stiffness with the multipliers'
 /// term if `hessian`) as the parts of the matrix just built: the buffers are exchanged, and the
 /// workspace gets the parts of the build before (the next evaluation overwrites them whole,
-/// `MbsProblem::mass` and `MbsProblem::force_jacobians`).
+/// `MbsProblem::mass` and `MbsProblem::force_jacobians`). Where a copy of the state (a saved FMU
+/// state) shares the parts of the build before, they are left to it and the workspace gets new
+/// buffers.
 fn keep_parts(parts: &mut MatrixParts, ws: &mut Work, hessian: bool) {
     let nn = ws.n * ws.n;
-    if parts.mass.len() != nn {
-        *parts = MatrixParts {
-            mass: vec![0.0; nn],
-            damping: vec![0.0; nn],
-            stiffness: vec![0.0; nn],
-        };
-    }
     if hessian {
         for (k, hl) in ws.k.iter_mut().zip(&ws.ce.hess_lambda) {
             *k += hl;
         }
     }
-    std::mem::swap(&mut parts.mass, &mut ws.mass);
-    std::mem::swap(&mut parts.damping, &mut ws.c);
-    std::mem::swap(&mut parts.stiffness, &mut ws.k);
+    match parts.unshared() {
+        Some(d) if d.mass.len() == nn => {
+            std::mem::swap(&mut d.mass, &mut ws.mass);
+            std::mem::swap(&mut d.damping, &mut ws.c);
+            std::mem::swap(&mut d.stiffness, &mut ws.k);
+        }
+        _ => {
+            *parts = MatrixParts::new(
+                std::mem::replace(&mut ws.mass, vec![0.0; nn]),
+                std::mem::replace(&mut ws.c, vec![0.0; nn]),
+                std::mem::replace(&mut ws.k, vec![0.0; nn]),
+            );
+        }
+    }
 }
 
 /// The Newton matrix `ws.mat` from kept parts at the coefficients `cs` = gamma'/beta' and `ks` =
@@ -364,10 +370,10 @@ fn assemble_from_parts(parts: &MatrixParts, ws: &mut Work, cs: f64, ks: f64) {
     let (n, nt) = (ws.n, ws.nt);
     for (i, row) in ws.mat.chunks_exact_mut(nt).take(n).enumerate() {
         let span = i * n..(i + 1) * n;
-        let terms = parts.mass[span.clone()]
+        let terms = parts.mass()[span.clone()]
             .iter()
-            .zip(&parts.damping[span.clone()])
-            .zip(&parts.stiffness[span]);
+            .zip(&parts.damping()[span.clone()])
+            .zip(&parts.stiffness()[span]);
         for (x, ((m, c), k)) in row[..n].iter_mut().zip(terms) {
             *x = m + cs * c + ks * k;
         }

@@ -5,6 +5,7 @@
 use crate::mbd::lu::Lu;
 use crate::mbd::problem::Topology;
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 /// Solver statistics, counted since the start.
 #[derive(Clone, Debug, PartialEq, Default, Serialize, Deserialize)]
@@ -75,11 +76,20 @@ pub struct NewtonMatrix {
 /// The step-size independent parts of a Newton matrix's n x n block, M + (gamma'/beta') C +
 /// (K + (Psi_q^T lambda)_q)/beta' (newton.rs), as they were evaluated for its last build from
 /// Jacobians: row-major n x n arrays, or empty before the first such build. They are the
-/// evaluation's own buffers, exchanged with the integrator's workspace at each build (no copy).
-/// Serialized as their nonzeros (`SparseParts`): the breaker's 54 x 54 block holds a few hundred.
+/// evaluation's own buffers, exchanged with the integrator's workspace at each build (no copy),
+/// and shared by the copies of a state (a saved FMU state copies 70 kB less for the breaker): the
+/// integrator takes them back for its next build only where no copy holds them, and gives new
+/// ones to its parts otherwise. Serialized as their nonzeros (`SparseParts`): the breaker's 54 x 54
+/// block holds a few hundred.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(into = "SparseParts", try_from = "SparseParts")]
 pub struct MatrixParts {
+    data: Arc<PartsData>,
+}
+
+/// The arrays of [`MatrixParts`].
+#[derive(Debug, Default, PartialEq)]
+pub(crate) struct PartsData {
     /// Mass matrix M, kg (or kg m, kg m^2).
     pub mass: Vec<f64>,
     /// Damping Jacobian C = -dQ/dv, N s/m (or the units of its coordinates).
@@ -90,18 +100,55 @@ pub struct MatrixParts {
 }
 
 impl MatrixParts {
+    /// Parts from their row-major arrays: mass M, damping C = -dQ/dv and stiffness K = -dQ/dq
+    /// (with the multipliers' term where the matrix keeps it).
+    #[must_use]
+    pub fn new(mass: Vec<f64>, damping: Vec<f64>, stiffness: Vec<f64>) -> Self {
+        Self {
+            data: Arc::new(PartsData {
+                mass,
+                damping,
+                stiffness,
+            }),
+        }
+    }
+
+    /// The mass matrix M, row-major.
+    #[must_use]
+    pub fn mass(&self) -> &[f64] {
+        &self.data.mass
+    }
+
+    /// The damping Jacobian C, row-major.
+    #[must_use]
+    pub fn damping(&self) -> &[f64] {
+        &self.data.damping
+    }
+
+    /// The stiffness K, row-major.
+    #[must_use]
+    pub fn stiffness(&self) -> &[f64] {
+        &self.data.stiffness
+    }
+
     /// Whether the parts fit an n x n block (empty, or three n x n arrays): a state read from
     /// outside is checked with this before it is used.
     #[must_use]
     pub fn fits(&self, n: usize) -> bool {
-        let m = self.mass.len();
-        (m == 0 || m == n * n) && self.damping.len() == m && self.stiffness.len() == m
+        let d = &self.data;
+        let m = d.mass.len();
+        (m == 0 || m == n * n) && d.damping.len() == m && d.stiffness.len() == m
     }
 
     /// Whether the parts hold a build.
     #[must_use]
     pub fn is_empty(&self) -> bool {
-        self.mass.is_empty()
+        self.data.mass.is_empty()
+    }
+
+    /// The arrays, if no copy of these parts shares them.
+    pub(crate) fn unshared(&mut self) -> Option<&mut PartsData> {
+        Arc::get_mut(&mut self.data)
     }
 }
 
@@ -120,6 +167,7 @@ struct SparseParts {
 
 impl From<MatrixParts> for SparseParts {
     fn from(p: MatrixParts) -> Self {
+        let p = &*p.data;
         // parts with a NaN or an infinity (JSON has neither) are written as none: the build that
         // evaluated them could not factor them (a non-finite pivot) and left the matrix invalid,
         // so the next build evaluates the Jacobians again either way
@@ -171,7 +219,7 @@ impl TryFrom<SparseParts> for MatrixParts {
                 s.len
             ));
         }
-        let mut p = MatrixParts {
+        let mut p = PartsData {
             mass: vec![0.0; s.len],
             damping: vec![0.0; s.len],
             stiffness: vec![0.0; s.len],
@@ -188,7 +236,7 @@ impl TryFrom<SparseParts> for MatrixParts {
             p.damping[i] = c;
             p.stiffness[i] = k;
         }
-        Ok(p)
+        Ok(MatrixParts { data: Arc::new(p) })
     }
 }
 
