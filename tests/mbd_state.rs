@@ -168,6 +168,18 @@ fn the_kept_parts_of_the_newton_matrix_survive_a_state_round_trip() {
     );
     let err = integ.set_state(bad).unwrap_err().to_string();
     assert!(err.contains("kept parts"), "{err}");
+    // a state saved before the parts existed has none: it is read, and its next build evaluates
+    // the Jacobians
+    let mut value: serde_json::Value = serde_json::to_value(&saved).unwrap();
+    value["newton"]
+        .as_object_mut()
+        .unwrap()
+        .remove("parts")
+        .unwrap();
+    let old: State = serde_json::from_value(value).unwrap();
+    assert!(old.newton.parts.is_empty());
+    let (_, end) = continue_with("flexible_slider_crank", true, Some(old), t0, t1);
+    assert!(end.t >= t1 - 1e-12, "continued to {} s", end.t);
     let mut value: serde_json::Value = serde_json::to_value(&saved).unwrap();
     let idx = &mut value["newton"]["parts"]["idx"][0];
     *idx = serde_json::json!(n * n);
