@@ -22,8 +22,8 @@ pub struct Stats {
     /// ([`crate::mbd::Lu::refactor`]); the others were factored anew with partial pivoting.
     #[serde(default)]
     pub refactorizations: u64,
-    /// Of these, the matrices assembled for a new step size from the parts of the last one built
-    /// from evaluated Jacobians, without evaluating them again
+    /// Of the Newton-matrix evaluations, those assembled for a longer step from the parts of the
+    /// last one built from evaluated Jacobians, without evaluating them again
     /// ([`crate::mbd::Settings::jacobian_rescale`]).
     #[serde(default)]
     pub rescaled_builds: u64,
