@@ -6,15 +6,7 @@
 
 mod common;
 
-use common::{Run, run_model, worst};
-
-/// The model `name` integrated to `t_end` (s) in `outputs` communication intervals, with the events
-/// located on the interpolant or with steps, at `scale` times the file's tolerances.
-fn run(name: &str, t_end: f64, outputs: usize, interpolant: bool, scale: f64) -> Run {
-    run_model(name, t_end, outputs, scale, |set| {
-        set.interpolant_location = interpolant;
-    })
-}
+use common::{Switched, switched, worst};
 
 /// Compares the two locations on one model at the file's tolerances: the same sequence of event
 /// functions, instants within `dt` (s) of each other; and the positions at `t_end` against a run
@@ -23,12 +15,16 @@ fn run(name: &str, t_end: f64, outputs: usize, interpolant: bool, scale: f64) ->
 /// both at the round-off or tolerance level.
 /// Returns the Newton iterations (interpolant, steps).
 fn compare(name: &str, t_end: f64, outputs: usize, dt: f64, dq: f64) -> (u64, u64) {
-    let on = run(name, t_end, outputs, true, 1.0);
-    let steps = run(name, t_end, outputs, false, 1.0);
-    let reference = run(name, t_end, outputs, false, 1e-3);
-    let event_times = |r: &Run| r.events.iter().map(|e| e.0).collect::<Vec<_>>();
-    let worst_t = worst(&event_times(&on), &event_times(&steps));
-    let (dev_on, dev_steps) = (worst(&on.q, &reference.q), worst(&steps.q, &reference.q));
+    let Switched {
+        on,
+        off: steps,
+        reference,
+        worst_t,
+        dev_on,
+        dev_off: dev_steps,
+    } = switched(name, t_end, outputs, |set, on| {
+        set.interpolant_location = on
+    });
     println!(
         "{name}: {} events, instants at most {worst_t:.3e} s apart; positions at {t_end} s from \
          the tight run {dev_on:.3e} on the interpolant, {dev_steps:.3e} with steps (velocities \
@@ -41,7 +37,7 @@ fn compare(name: &str, t_end: f64, outputs: usize, dt: f64, dq: f64) -> (u64, u6
         on.stats.jacobian_evaluations,
         steps.stats.jacobian_evaluations,
     );
-    let kinds = |r: &Run| r.events.iter().map(|e| e.1).collect::<Vec<_>>();
+    let kinds = |r: &common::Run| r.events.iter().map(|e| e.1).collect::<Vec<_>>();
     assert_eq!(kinds(&on), kinds(&steps), "{name}: the events differ");
     assert!(!on.events.is_empty(), "{name}: no event");
     assert!(worst_t <= dt, "{name}: instants {worst_t:.3e} s apart");

@@ -5,27 +5,21 @@
 
 mod common;
 
-use common::{Run, run_model, worst};
-
-/// The model `name` integrated to `t_end` (s) in `outputs` communication intervals, with or without
-/// the rescaled builds, at `scale` times the file's tolerances.
-fn run(name: &str, t_end: f64, outputs: usize, rescale: bool, scale: f64) -> Run {
-    run_model(name, t_end, outputs, scale, |set| {
-        set.jacobian_rescale = rescale
-    })
-}
+use common::{Switched, switched};
 
 /// Compares both builds on one model at the file's tolerances: the same event functions in the same
 /// order, instants within `dt` (s), and positions at `t_end` no farther from the tight run (without
 /// the rescaled builds) than 1.5 times the evaluated builds' distance, or than `dq` (m or rad), a
 /// floor for runs at the tolerance level. Returns the rescaled builds.
 fn compare(name: &str, t_end: f64, outputs: usize, dt: f64, dq: f64) -> u64 {
-    let on = run(name, t_end, outputs, true, 1.0);
-    let off = run(name, t_end, outputs, false, 1.0);
-    let reference = run(name, t_end, outputs, false, 1e-3);
-    let times = |r: &Run| r.events.iter().map(|e| e.0).collect::<Vec<_>>();
-    let worst_t = worst(&times(&on), &times(&off));
-    let (dev_on, dev_off) = (worst(&on.q, &reference.q), worst(&off.q, &reference.q));
+    let Switched {
+        on,
+        off,
+        worst_t,
+        dev_on,
+        dev_off,
+        ..
+    } = switched(name, t_end, outputs, |set, on| set.jacobian_rescale = on);
     println!(
         "{name}: {} events, instants at most {worst_t:.3e} s apart; positions at {t_end} s from \
          the tight run {dev_on:.3e} rescaled, {dev_off:.3e} evaluated; steps {} / {}, Newton \
@@ -40,7 +34,7 @@ fn compare(name: &str, t_end: f64, outputs: usize, dt: f64, dq: f64) -> u64 {
         off.stats.jacobian_evaluations,
     );
     assert_eq!(off.stats.rescaled_builds, 0, "{name}: rescaled while off");
-    let kinds = |r: &Run| r.events.iter().map(|e| e.1).collect::<Vec<_>>();
+    let kinds = |r: &common::Run| r.events.iter().map(|e| e.1).collect::<Vec<_>>();
     assert_eq!(kinds(&on), kinds(&off), "{name}: the events differ");
     assert!(worst_t <= dt, "{name}: instants {worst_t:.3e} s apart");
     assert!(

@@ -104,3 +104,39 @@ pub fn worst(a: &[f64], b: &[f64]) -> f64 {
         .map(|(x, y)| (x - y).abs())
         .fold(0.0, f64::max)
 }
+
+/// A setting switched on and off on one model, against a run at a thousandth of the tolerances with
+/// it off: the three runs, the largest difference of the event instants (on against off, s) and
+/// each run's largest position difference from the tight run at the end (m or rad).
+pub struct Switched {
+    pub on: Run,
+    pub off: Run,
+    pub reference: Run,
+    pub worst_t: f64,
+    pub dev_on: f64,
+    pub dev_off: f64,
+}
+
+/// [`Switched`] for the model `name` integrated to `t_end` (s) in `outputs` communication
+/// intervals, `switch` setting the compared setting on (true) or off.
+pub fn switched(
+    name: &str,
+    t_end: f64,
+    outputs: usize,
+    switch: fn(&mut flextrip::mbd::Settings, bool),
+) -> Switched {
+    let on = run_model(name, t_end, outputs, 1.0, |s| switch(s, true));
+    let off = run_model(name, t_end, outputs, 1.0, |s| switch(s, false));
+    let reference = run_model(name, t_end, outputs, 1e-3, |s| switch(s, false));
+    let times = |r: &Run| r.events.iter().map(|e| e.0).collect::<Vec<_>>();
+    let worst_t = worst(&times(&on), &times(&off));
+    let (dev_on, dev_off) = (worst(&on.q, &reference.q), worst(&off.q, &reference.q));
+    Switched {
+        on,
+        off,
+        reference,
+        worst_t,
+        dev_on,
+        dev_off,
+    }
+}
